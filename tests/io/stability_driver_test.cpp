@@ -35,7 +35,7 @@ std::string write_scene(const test::TempDir& dir, const json& scene) {
 }
 }  // namespace
 
-TEST_CASE("dem check prints the limits and the verdict; dem run refuses what it refuses", "[io][stability][app]") {
+TEST_CASE("dem check prints the limits and the verdict, and dem run refuses what it refuses", "[io][stability][app]") {
   if (std::string(DEM_APP).empty()) return;  // the app is not built
   test::TempDir dir("stability_app");
   const std::string app = DEM_APP;
@@ -89,7 +89,7 @@ TEST_CASE("A run the energy guard stops names the ball, the time and the step, a
   CHECK(read_state_csv(dir / "final_state.csv").size() == 2);
 }
 
-TEST_CASE("A 50 m/s ball is stopped by a thin blade at the auto step; a refused step lets it through",
+TEST_CASE("A 50 m/s ball is stopped by a thin blade at the auto step, and a refused step lets it through",
           "[io][stability][tunnelling]") {
   {
     test::TempDir dir("stability_blade");

@@ -106,9 +106,10 @@ struct Row {
 };
 
 void tag_touching(const ParticleStore& p, NeighbourList& list) {
-  for (PairCandidate& c : list.pairs()) {
-    c.touching = (p.position_m[c.i] - p.position_m[c.j]).norm() < p.radius_m[c.i] + p.radius_m[c.j];
-    c.history = c.touching ? tagged_history(p.id[c.i], p.id[c.j]) : ContactHistory{};
+  for (std::size_t u = 0; u < list.pairs().size(); ++u) {
+    const PairCandidate& c = list.pairs()[u];
+    list.pair_touching()[u] = (p.position_m[c.i] - p.position_m[c.j]).norm() < p.radius_m[c.i] + p.radius_m[c.j];
+    list.pair_histories()[u] = list.pair_touching()[u] ? tagged_history(p.id[c.i], p.id[c.j]) : ContactHistory{};
   }
   for (WallCandidate& c : list.wall_candidates()[0]) {
     c.touching = p.position_m[c.i].z() < p.radius_m[c.i];
@@ -119,16 +120,18 @@ void tag_touching(const ParticleStore& p, NeighbourList& list) {
 /// Every touching pair and wall contact holds its own history, seen from its current first partner.
 void check_histories(const ParticleStore& p, const NeighbourList& list) {
   std::size_t touching = 0;
-  for (const PairCandidate& c : list.pairs()) {
+  for (std::size_t u = 0; u < list.pairs().size(); ++u) {
+    const PairCandidate& c = list.pairs()[u];
     const bool should = (p.position_m[c.i] - p.position_m[c.j]).norm() < p.radius_m[c.i] + p.radius_m[c.j];
     INFO("pair of ids " << p.id[c.i] << ", " << p.id[c.j]);
-    CHECK(c.touching == should);
+    CHECK(bool(list.pair_touching()[u]) == should);
     if (!should) continue;
     ++touching;
     const ContactHistory expected = tagged_history(p.id[c.i], p.id[c.j]);
-    CHECK(c.history.tangential_displacement_m == expected.tangential_displacement_m);
-    CHECK(c.history.normal_force_N == expected.normal_force_N);
-    CHECK(c.history.overlap_m == expected.overlap_m);
+    const ContactHistory& h = list.pair_histories()[u];
+    CHECK(h.tangential_displacement_m == expected.tangential_displacement_m);
+    CHECK(h.normal_force_N == expected.normal_force_N);
+    CHECK(h.overlap_m == expected.overlap_m);
   }
   for (const WallCandidate& c : list.wall_candidates()[0]) {
     const bool should = p.position_m[c.i].z() < p.radius_m[c.i];

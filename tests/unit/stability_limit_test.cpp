@@ -30,7 +30,7 @@ Pair head_on(const ContactLawSpec& law, Integrator integrator, double speed, Mat
 }
 
 double limit(const Pair& p, Integrator integrator) {
-  return measured_stability_limit_s(p.impact, p.sim->interactions(), integrator, {}, p.estimates.oscillator_time_s);
+  return measured_stability_limit_s(p.impact, p.sim->interactions(), integrator, {});
 }
 
 ContactLawSpec linear_law(double restitution) {

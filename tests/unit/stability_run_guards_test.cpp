@@ -58,7 +58,7 @@ TEST_CASE("Run guards: an overlap deeper than the fraction names the pair, the t
   CHECK_THAT(overlap_error(*wall, 0.3), Contains("particle id 0 and wall floor"));
 }
 
-TEST_CASE("Run guards: forward Euler pumping energy into bounces is stopped; velocity Verlet is not",
+TEST_CASE("Run guards: forward Euler pumping energy into bounces is stopped, velocity Verlet is not",
           "[stability][guard]") {
   // Each undamped bounce under forward Euler at ~8 steps per contact returns about twice its
   // energy: within a few bounces the ledger holds more created energy than half the scale.
@@ -68,4 +68,13 @@ TEST_CASE("Run guards: forward Euler pumping energy into bounces is stopped; vel
   CHECK_THAT(euler, Contains("energy grew with no input"));
   CHECK_THAT(euler, Contains("fastest balls: id 0"));
   CHECK(bounce(Integrator::velocity_verlet, dt, steps) == "(no error)");
+}
+
+TEST_CASE("Run guards: a ball far faster than the guard's speed is named with its speed", "[stability][guard]") {
+  auto sim = test::one_material({1e-8, Integrator::velocity_verlet, Vec3::Zero(), 0.0}, ContactLawSpec{});
+  test::add_head_on_pair(*sim, radius, 2.0, 1e-3);
+  sim->step();
+  CHECK_NOTHROW(check_speeds(*sim, 20.0));
+  sim->particles().velocity_m_per_s[1] = {0, 300, 400};
+  CHECK_THROWS_WITH(check_speeds(*sim, 20.0), Contains("particle id 1 moves at 500 m/s at t = 1e-08 s (step 1)"));
 }

@@ -61,6 +61,8 @@ double auto_time_step_s(const Simulation& sim, const std::vector<const RotatingB
 
 namespace {
 
+constexpr double speed_guard_factor = 10.0;
+
 std::string verdict_of_impact(const ImpactOutcome& o, const StabilityCriteria& criteria) {
   if (!(o.max_overlap_fraction <= criteria.max_overlap_fraction))
     return std::isfinite(o.max_overlap_fraction)
@@ -89,6 +91,9 @@ SceneStability check_scene_stability(Simulation& sim, const std::vector<const Ro
   s.settings = settings;
   s.auto_time_step = auto_time_step;
   s.speeds = speed_bounds(sim, blade_surface_speed_m_per_s(blades, sim.particles()));
+  // A ball at 10 x the fastest impact the scene can produce (100 x its energy) is an explosion.
+  const double fastest = s.speeds.impact_speed_m_per_s(ContactKind::ball_ball);
+  if (fastest > 0.0) s.settings.guards.max_speed_m_per_s = speed_guard_factor * fastest;
 
   s.initial_overlaps = find_deep_overlaps(sim, s.speeds);
   if (!s.initial_overlaps.empty()) {
@@ -185,6 +190,7 @@ json SceneStability::to_json() const {
                         {"max_overlap_fraction", settings.criteria.max_overlap_fraction}}},
           {"guards", {{"max_overlap_fraction", settings.guards.max_overlap_fraction},
                       {"max_energy_growth", settings.guards.max_energy_growth},
+                      {"max_speed_m_per_s", number(settings.guards.max_speed_m_per_s)},
                       {"check_every_steps", settings.guards.every_steps}}},
           {"initial_overlaps", {{"policy", settings.initial_overlaps == InitialOverlapPolicy::relax ? "relax" : "refuse"},
                                 {"deep", overlaps},

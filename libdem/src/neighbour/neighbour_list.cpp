@@ -17,6 +17,11 @@ ContactHistory flipped(ContactHistory h) {
 }
 
 template <class T>
+void release(std::vector<T>& v) {
+  std::vector<T>().swap(v);
+}
+
+template <class T>
 std::size_t heap_bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
@@ -50,35 +55,44 @@ void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::uniqu
   id_at_build_ = p.id;
   layout_version_at_build_ = p.layout_version();
   ++rebuild_count_;
+  // The scratch of a build is as large as the lists: give it back (a rebuild every ~100 steps
+  // allocates it again at no measurable cost).
+  release(found_);
+  release(kept_);
+  release(kept_start_);
+  release(wall_points_);
+  release(all_indices_);
 }
 
 void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index) {
   // The touching pairs of the last build, by their first partner now: O(1) look-up per new pair.
   const std::size_t n = p.size();
   kept_start_.assign(n + 2, 0);
-  for (const PairCandidate& c : pairs_)
-    if (c.touching) ++kept_start_[std::min(now_index[c.i], now_index[c.j]) + 2];
+  for (std::size_t u = 0; u < pairs_.size(); ++u)
+    if (pair_touching_[u]) ++kept_start_[std::min(now_index[pairs_[u].i], now_index[pairs_[u].j]) + 2];
   for (std::size_t k = 2; k < kept_start_.size(); ++k) kept_start_[k] += kept_start_[k - 1];
   kept_.resize(kept_start_.back());
-  for (const PairCandidate& c : pairs_) {
-    if (!c.touching) continue;
-    const std::uint32_t a = now_index[c.i], b = now_index[c.j];
-    kept_[kept_start_[std::min(a, b) + 1]++] = a < b ? Kept{b, c.history} : Kept{a, flipped(c.history)};
+  for (std::size_t u = 0; u < pairs_.size(); ++u) {
+    if (!pair_touching_[u]) continue;
+    const std::uint32_t a = now_index[pairs_[u].i], b = now_index[pairs_[u].j];
+    const ContactHistory& h = pair_histories_[u];
+    kept_[kept_start_[std::min(a, b) + 1]++] = a < b ? Kept{b, h} : Kept{a, flipped(h)};
   }
   // kept_start_[k] .. kept_start_[k + 1] now holds the kept pairs whose first partner is k.
 
   grid_.find_pairs(p, skin_m_, found_);
-  pairs_.clear();
-  pairs_.reserve(found_.size());
-  for (const IndexPair& f : found_) {
-    PairCandidate c{f.i, f.j, false, {}};
+  pairs_.resize(found_.size());
+  pair_touching_.assign(found_.size(), 0);
+  pair_histories_.assign(found_.size(), ContactHistory{});
+  for (std::size_t u = 0; u < found_.size(); ++u) {
+    const IndexPair& f = found_[u];
+    pairs_[u] = {f.i, f.j};
     for (std::uint32_t e = kept_start_[f.i]; e < kept_start_[f.i + 1]; ++e)
       if (kept_[e].partner == f.j) {
-        c.touching = true;
-        c.history = kept_[e].history;
+        pair_touching_[u] = 1;
+        pair_histories_[u] = kept_[e].history;
         break;
       }
-    pairs_.push_back(c);
   }
 }
 
@@ -141,7 +155,7 @@ std::vector<std::uint32_t> NeighbourList::spatial_order(const ParticleStore& p) 
 }
 
 std::size_t NeighbourList::memory_bytes() const {
-  std::size_t bytes = heap_bytes(found_) + heap_bytes(pairs_) + heap_bytes(ends_of_particle_start_) +
+  std::size_t bytes = heap_bytes(found_) + heap_bytes(pairs_) + heap_bytes(pair_touching_) + heap_bytes(pair_histories_) + heap_bytes(ends_of_particle_start_) +
                       heap_bytes(pair_ends_) + heap_bytes(position_at_build_m_) +
                       heap_bytes(id_at_build_) + heap_bytes(kept_start_) + heap_bytes(kept_) +
                       heap_bytes(wall_points_) + heap_bytes(all_indices_) + grid_.memory_bytes();

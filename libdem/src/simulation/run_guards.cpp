@@ -35,6 +35,21 @@ void check_overlaps(const Simulation& sim, double max_fraction) {
   });
 }
 
+void check_speeds(const Simulation& sim, double max_speed) {
+  const ParticleStore& p = sim.particles();
+  const double limit2 = max_speed * max_speed;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (p.motion[k] != Motion::integrated || p.velocity_m_per_s[k].squaredNorm() <= limit2) continue;
+    std::ostringstream os;
+    os.precision(4);
+    os << "particle id " << p.id[k] << " moves at " << p.velocity_m_per_s[k].norm() << " m/s " << when(sim)
+       << ", faster than the guard's " << max_speed
+       << " m/s (a scene's: 10 x the fastest impact it was checked for): an overlap released its energy between "
+          "two checks (see dem check; stability.check_every_steps)";
+    throw SimulationError(os.str());
+  }
+}
+
 namespace {
 double energy_scale_J(const EnergyBalance& b) {
   return b.peak_mechanical_energy_J + std::abs(b.stirrer_work_J) + std::abs(b.gravity_work_J);
@@ -69,9 +84,10 @@ void throw_energy_growth(const Simulation& sim, const EnergyBalance& b, double m
 }
 
 void RunGuards::check(const Simulation& sim, const EnergyLedger& ledger, bool last_step) {
-  if (!last_step && sim.step_count() % settings_.every_steps != 0) return;
+  if (!last_step && sim.step_count() != 1 && sim.step_count() % settings_.every_steps != 0) return;
   check_containment(sim);  // first: a lost or non-finite ball is the more specific diagnosis
   check_overlaps(sim, settings_.max_overlap_fraction);
+  if (std::isfinite(settings_.max_speed_m_per_s)) check_speeds(sim, settings_.max_speed_m_per_s);
   if (!ledger.started()) return;
   const EnergyBalance balance = ledger.total();
   const bool grew = energy_grew(balance, settings_.max_energy_growth);

@@ -14,6 +14,8 @@
 namespace dem {
 
 namespace {
+// Candidates per work item of the force pass.
+constexpr std::size_t candidates_per_item = 1024;
 // Below this many particles per thread the start of a parallel region costs more than it saves.
 constexpr std::size_t min_particles_per_thread = 1000;
 
@@ -179,12 +181,25 @@ void Simulation::kick_drift_half() {
   rebuild_due_ = rebuild_due_ || moved;
 }
 
+void Simulation::plan_work_items() {
+  // Fixed-size chunks of the candidate lists: small enough that the contacts a chunk gathers are
+  // still in cache when its law runs, and independent of the number of threads.
+  items_.clear();
+  for (std::size_t b = 0; b < neighbours_->pairs().size(); b += candidates_per_item)
+    items_.push_back({-1, b, std::min(neighbours_->pairs().size(), b + candidates_per_item)});
+  pair_items_ = items_.size();
+  const auto& lists = neighbours_->wall_candidates();
+  for (std::size_t w = 0; w < lists.size(); ++w)
+    for (std::size_t b = 0; b < lists[w].size(); b += candidates_per_item)
+      items_.push_back({static_cast<int>(w), b, std::min(lists[w].size(), b + candidates_per_item)});
+}
+
 void Simulation::compute_forces(ThenMove then) {
   ParticleStore& p = particles_;
   const int threads = threads_for_step();
   const std::size_t interactions = interactions_.size();
-  threads_in_step_ = threads;
-  groups_.resize(2 * interactions * static_cast<std::size_t>(threads));
+  plan_work_items();
+  groups_.resize(items_.size() * interactions);
   for (Group& g : groups_) {
     g.batch.clear();
     g.refs.clear();
@@ -204,9 +219,17 @@ void Simulation::compute_forces(ThenMove then) {
   bool failed = false;
   auto pass = [&](int t, int team) {
     ThreadState& state = thread_state_[t];
-    gather_pair_contacts(t, team, state);
-    if (!walls_.empty()) gather_wall_contacts(t, team, state);
-    evaluate_groups(t, state);
+    // Pair chunks and wall chunks are shared out separately: their costs differ.
+    const Range pair_share = share(pair_items_, t, team);
+    for (std::size_t q = pair_share.begin; q < pair_share.end; ++q) {
+      gather_pair_contacts(q, state);
+      evaluate_item(q, state);
+    }
+    const Range wall_share = share(items_.size() - pair_items_, t, team);
+    for (std::size_t q = pair_items_ + wall_share.begin; q < pair_items_ + wall_share.end; ++q) {
+      gather_wall_contacts(q, state);
+      evaluate_item(q, state);
+    }
 #pragma omp barrier
 #pragma omp single
     for (const ThreadState& s : thread_state_)
@@ -243,9 +266,10 @@ void Simulation::compute_forces(ThenMove then) {
 const ContactTotals& Simulation::contact_totals() const {
   if (totals_valid_) return totals_;
   totals_ = ContactTotals{};
+  const std::size_t pair_groups = pair_items_ * interactions_.size();
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const Group& group = groups_[g];
-    (g < groups_.size() / 2 ? totals_.pair_contacts : totals_.wall_contacts) += group.refs.size();
+    (g < pair_groups ? totals_.pair_contacts : totals_.wall_contacts) += group.refs.size();
     for (std::size_t k = 0; k < group.refs.size(); ++k) {
       const ContactResult& r = group.batch.result[k];
       totals_.elastic_energy_J += r.elastic_energy_J;
@@ -258,26 +282,27 @@ const ContactTotals& Simulation::contact_totals() const {
   return totals_;
 }
 
-void Simulation::gather_pair_contacts(int t, int team, ThreadState& state) {
+void Simulation::gather_pair_contacts(std::size_t item, ThreadState& state) {
   const ParticleStore& p = particles_;
   const double dt = settings_.time_step_s;
-  std::vector<PairCandidate>& pairs = neighbours_->pairs();
+  const std::vector<PairCandidate>& pairs = neighbours_->pairs();
+  std::vector<std::uint8_t>& touching = neighbours_->pair_touching();
+  std::vector<ContactHistory>& histories = neighbours_->pair_histories();
   const std::vector<NeighbourList::PairEnds>& ends = neighbours_->pair_ends();
-  const Range range = share(pairs.size(), t, team);
   const auto zero = static_cast<std::uint32_t>(groups_.size());
   auto not_touching = [&](std::size_t u) {
     end_loads_[ends[u].at_i] = {zero, 0, 0};
     end_loads_[ends[u].at_j] = {zero, 1, 0};
   };
-  for (std::size_t u = range.begin; u < range.end; ++u) {
-    PairCandidate& c = pairs[u];
+  for (std::size_t u = items_[item].begin; u < items_[item].end; ++u) {
+    const PairCandidate c = pairs[u];
     const Vec3 d = p.position_m[c.i] - p.position_m[c.j];
     const double reach = p.radius_m[c.i] + p.radius_m[c.j];
     const double dist2 = d.squaredNorm();
     if (dist2 >= reach * reach) {
-      if (c.touching) {
-        c.touching = false;
-        c.history = ContactHistory{};
+      if (touching[u]) {
+        touching[u] = 0;
+        histories[u] = ContactHistory{};
       }
       not_touching(u);
       continue;
@@ -288,7 +313,7 @@ void Simulation::gather_pair_contacts(int t, int team, ThreadState& state) {
       not_touching(u);
       continue;
     }
-    c.touching = true;
+    touching[u] = 1;
     const double dist = std::sqrt(dist2);
     ContactKinematics k;
     k.normal = d * (1.0 / dist);
@@ -306,96 +331,94 @@ void Simulation::gather_pair_contacts(int t, int team, ThreadState& state) {
     k.effective_radius_m = p.radius_m[c.i] * p.radius_m[c.j] / reach;
     k.effective_mass_kg = 1.0 / (inverse_mass(p, c.i) + inverse_mass(p, c.j));
     k.time_step_s = dt;
-    const std::size_t gi = group_index(0, g, t);
+    const std::size_t gi = group_index(item, g);
     Group& group = groups_[gi];
     const auto position = static_cast<std::uint32_t>(group.refs.size());
     end_loads_[ends[u].at_i] = {static_cast<std::uint32_t>(gi), 0, position};
     end_loads_[ends[u].at_j] = {static_cast<std::uint32_t>(gi), 1, position};
     group.batch.kinematics.push_back(k);
-    group.batch.history.push_back(&c.history);
+    group.batch.history.push_back(&histories[u]);
     group.refs.push_back({c.i, c.j, ContactRef::no_wall, lever_i, lever_j});
   }
 }
 
-void Simulation::gather_wall_contacts(int t, int team, ThreadState& state) {
+void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
   const ParticleStore& p = particles_;
   const double dt = settings_.time_step_s;
-  auto& lists = neighbours_->wall_candidates();
+  const WorkItem& work = items_[item];
+  const auto w = static_cast<std::size_t>(work.wall);
+  std::vector<WallCandidate>& list = neighbours_->wall_candidates()[w];
+  const std::vector<std::uint32_t>& ends = neighbours_->wall_ends()[w];
   const EndLoad not_touching{static_cast<std::uint32_t>(groups_.size()), 0, 0};
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    std::vector<WallCandidate>& list = lists[w];
-    const std::vector<std::uint32_t>& ends = neighbours_->wall_ends()[w];
-    const Range range = share(list.size(), t, team);
-    state.wall_indices.resize(range.end - range.begin);
-    for (std::size_t k = range.begin; k < range.end; ++k) state.wall_indices[k - range.begin] = list[k].i;
-    state.wall_points.resize(state.wall_indices.size());
-    try {
-      walls_[w]->nearest_points(p.position_m, state.wall_indices, time_s_, state.wall_points);
-    } catch (...) {
-      if (!state.error) state.error = std::current_exception();
-      for (std::size_t k = range.begin; k < range.end; ++k) end_loads_[ends[k]] = not_touching;
+  state.wall_indices.resize(work.end - work.begin);
+  for (std::size_t k = work.begin; k < work.end; ++k) state.wall_indices[k - work.begin] = list[k].i;
+  state.wall_points.resize(state.wall_indices.size());
+  try {
+    walls_[w]->nearest_points(p.position_m, state.wall_indices, time_s_, state.wall_points);
+  } catch (...) {
+    if (!state.error) state.error = std::current_exception();
+    for (std::size_t k = work.begin; k < work.end; ++k) end_loads_[ends[k]] = not_touching;
+    return;
+  }
+  const int wall_material = walls_[w]->material();
+  for (std::size_t k = work.begin; k < work.end; ++k) {
+    WallCandidate& c = list[k];
+    const WallPoint& wp = state.wall_points[k - work.begin];
+    const double overlap = p.radius_m[c.i] - wp.distance_m;
+    if (overlap <= 0.0) {
+      if (c.touching) {
+        c.touching = false;
+        c.history = ContactHistory{};
+      }
+      end_loads_[ends[k]] = not_touching;
       continue;
     }
-    const int wall_material = walls_[w]->material();
-    for (std::size_t k = range.begin; k < range.end; ++k) {
-      WallCandidate& c = list[k];
-      const WallPoint& wp = state.wall_points[k - range.begin];
-      const double overlap = p.radius_m[c.i] - wp.distance_m;
-      if (overlap <= 0.0) {
-        if (c.touching) {
-          c.touching = false;
-          c.history = ContactHistory{};
-        }
-        end_loads_[ends[k]] = not_touching;
-        continue;
+    const int g = interactions_.index(p.material[c.i], wall_material);
+    if (g < 0) {
+      if (state.missing_wall_particle == ~std::size_t{0}) {
+        state.missing_wall = w;
+        state.missing_wall_particle = c.i;
       }
-      const int g = interactions_.index(p.material[c.i], wall_material);
-      if (g < 0) {
-        if (state.missing_wall_particle == ~std::size_t{0}) {
-          state.missing_wall = w;
-          state.missing_wall_particle = c.i;
-        }
-        end_loads_[ends[k]] = not_touching;
-        continue;
-      }
-      c.touching = true;
-      ContactKinematics kin;
-      kin.normal = wp.normal;
-      kin.overlap_m = overlap;
-      const double lever_i = p.radius_m[c.i] - 0.5 * overlap;
-      const Vec3 v_rel = p.velocity_m_per_s[c.i] - lever_i * p.angular_velocity_rad_per_s[c.i].cross(wp.normal) -
-                         wp.velocity_m_per_s;
-      const double v_n = v_rel.dot(wp.normal);
-      kin.overlap_rate_m_per_s = -v_n;
-      kin.tangential_velocity_m_per_s = v_rel - v_n * wp.normal;
-      kin.relative_angular_velocity_rad_per_s = p.angular_velocity_rad_per_s[c.i];
-      kin.effective_radius_m = p.radius_m[c.i];
-      kin.effective_mass_kg = p.mass_kg[c.i];
-      kin.time_step_s = dt;
-      const std::size_t gi = group_index(1, g, t);
-      Group& group = groups_[gi];
-      end_loads_[ends[k]] = {static_cast<std::uint32_t>(gi), 0, static_cast<std::uint32_t>(group.refs.size())};
-      group.batch.kinematics.push_back(kin);
-      group.batch.history.push_back(&c.history);
-      group.refs.push_back({c.i, 0, static_cast<std::uint32_t>(w), lever_i, 0.0});
+      end_loads_[ends[k]] = not_touching;
+      continue;
     }
+    c.touching = true;
+    ContactKinematics kin;
+    kin.normal = wp.normal;
+    kin.overlap_m = overlap;
+    const double lever_i = p.radius_m[c.i] - 0.5 * overlap;
+    const Vec3 v_rel = p.velocity_m_per_s[c.i] - lever_i * p.angular_velocity_rad_per_s[c.i].cross(wp.normal) -
+                       wp.velocity_m_per_s;
+    const double v_n = v_rel.dot(wp.normal);
+    kin.overlap_rate_m_per_s = -v_n;
+    kin.tangential_velocity_m_per_s = v_rel - v_n * wp.normal;
+    kin.relative_angular_velocity_rad_per_s = p.angular_velocity_rad_per_s[c.i];
+    kin.effective_radius_m = p.radius_m[c.i];
+    kin.effective_mass_kg = p.mass_kg[c.i];
+    kin.time_step_s = dt;
+    const std::size_t gi = group_index(item, g);
+    Group& group = groups_[gi];
+    end_loads_[ends[k]] = {static_cast<std::uint32_t>(gi), 0, static_cast<std::uint32_t>(group.refs.size())};
+    group.batch.kinematics.push_back(kin);
+    group.batch.history.push_back(&c.history);
+    group.refs.push_back({c.i, 0, static_cast<std::uint32_t>(w), lever_i, 0.0});
   }
 }
 
-void Simulation::evaluate_groups(int t, ThreadState& state) {
-  for (int kind = 0; kind < 2; ++kind)
-    for (std::size_t g = 0; g < interactions_.size(); ++g) {
-      Group& group = groups_[group_index(kind, static_cast<int>(g), t)];
-      if (group.batch.size() == 0) continue;
-      try {
-        interactions_.law(static_cast<int>(g)).evaluate(group.batch);
-      } catch (...) {
-        if (!state.error) state.error = std::current_exception();
-        group.batch.result.resize(group.batch.size());
-      }
-      compute_loads(group);
-      loads_of_group_[group_index(kind, static_cast<int>(g), t)] = group.loads.data();
+void Simulation::evaluate_item(std::size_t item, ThreadState& state) {
+  for (std::size_t g = 0; g < interactions_.size(); ++g) {
+    const std::size_t gi = group_index(item, static_cast<int>(g));
+    Group& group = groups_[gi];
+    if (group.batch.size() == 0) continue;
+    try {
+      interactions_.law(static_cast<int>(g)).evaluate(group.batch);
+    } catch (...) {
+      if (!state.error) state.error = std::current_exception();
+      group.batch.result.resize(group.batch.size());
     }
+    compute_loads(group);
+    loads_of_group_[gi] = group.loads.data();
+  }
 }
 
 void Simulation::compute_loads(Group& group) const {

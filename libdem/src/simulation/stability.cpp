@@ -366,21 +366,27 @@ ImpactOutcome stability_impact(const ImpactCase& c, const InteractionTable& tabl
 }
 
 double measured_stability_limit_s(const ImpactCase& c, const InteractionTable& table, Integrator integrator,
-                                  const StabilityCriteria& criteria, double guess_s) {
+                                  const StabilityCriteria& criteria) {
   if (!(c.impact_speed_m_per_s > 0.0)) return infinity;
   const StabilityEstimates e = estimate(c, table, integrator);
   const double t0 = e.oscillator_time_s;
   if (!std::isfinite(t0) || !std::isfinite(e.max_overlap_m)) return 0.0;
   auto stable = [&](double dt) { return stability_impact(c, table, integrator, dt).stable(criteria); };
-  const double smallest = 1e-5 * t0, largest = 64.0 * t0;
-  double dt = std::clamp(guess_s, 1e-3 * t0, largest);
-  double lo, hi;
-  if (stable(dt)) {
-    for (lo = dt, hi = 2.0 * dt; stable(hi); lo = hi, hi *= 2.0)
-      if (hi >= largest) return hi;
+  // Near its edge the energy error of a coarse step rises and falls with dt (where the contact
+  // ends between two steps): scanning up from a resolved step finds the first loss of stability,
+  // which a bisection from an arbitrary start would not.
+  const double first = 0.01 * t0, last = 64.0 * t0, factor = 1.15;
+  double lo = first, hi = first;
+  if (stable(first)) {
+    for (hi = first * factor; stable(hi); hi *= factor) {
+      lo = hi;
+      if (hi > last) return hi;
+    }
   } else {
-    for (hi = dt, lo = 0.5 * dt; !stable(lo); hi = lo, lo *= 0.5)
-      if (lo <= smallest) return 0.0;
+    for (lo = 0.5 * first; !stable(lo); lo *= 0.5) {
+      hi = lo;
+      if (lo < 1e-5 * t0) return 0.0;
+    }
   }
   while (hi > 1.02 * lo) {
     const double mid = std::sqrt(lo * hi);
@@ -400,7 +406,7 @@ StabilityReport check_stability(const Simulation& sim, const SpeedBounds& speeds
     ImpactCaseReport r;
     r.impact = c;
     r.estimates = estimate(c, table, report.integrator);
-    r.limit_s = measured_stability_limit_s(c, table, report.integrator, criteria, report.time_step_s);
+    r.limit_s = measured_stability_limit_s(c, table, report.integrator, criteria);
     if (c.impact_speed_m_per_s > 0.0) {
       r.at_time_step = stability_impact(c, table, report.integrator, report.time_step_s);
       // dt -> 0: limit/50 resolves every impact (a step the scene already has that fine is used as is).

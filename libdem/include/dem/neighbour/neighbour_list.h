@@ -19,10 +19,11 @@
 
 namespace dem {
 
+/// A candidate pair. Its state is in NeighbourList::pair_touching() and pair_histories() at the
+/// same index: the force pass streams the indices of every candidate each step, and touches the
+/// histories only of those that touch (a quarter of them in a dense packing).
 struct PairCandidate {
   std::uint32_t i, j;  ///< dense indices, i < j
-  bool touching = false;
-  ContactHistory history;
 };
 
 struct WallCandidate {
@@ -61,8 +62,13 @@ class NeighbourList {
   /// Rebuilds the candidate lists and carries the histories of touching contacts over.
   void rebuild(const ParticleStore& particles, const std::vector<std::unique_ptr<Wall>>& walls, double time_s);
 
-  std::vector<PairCandidate>& pairs() { return pairs_; }
   const std::vector<PairCandidate>& pairs() const { return pairs_; }
+  /// pair_touching()[u]: whether pairs()[u] touched at the last force evaluation (0 or 1).
+  std::vector<std::uint8_t>& pair_touching() { return pair_touching_; }
+  const std::vector<std::uint8_t>& pair_touching() const { return pair_touching_; }
+  /// pair_histories()[u]: the history of pairs()[u], seen from its i (zero while not touching).
+  std::vector<ContactHistory>& pair_histories() { return pair_histories_; }
+  const std::vector<ContactHistory>& pair_histories() const { return pair_histories_; }
   /// wall_candidates()[w]: particles near wall w.
   std::vector<std::vector<WallCandidate>>& wall_candidates() { return wall_candidates_; }
   const std::vector<std::vector<WallCandidate>>& wall_candidates() const { return wall_candidates_; }
@@ -93,6 +99,8 @@ class NeighbourList {
   CellGrid grid_;
   std::vector<IndexPair> found_;
   std::vector<PairCandidate> pairs_;
+  std::vector<std::uint8_t> pair_touching_;
+  std::vector<ContactHistory> pair_histories_;
   std::vector<std::vector<WallCandidate>> wall_candidates_;
   std::vector<std::uint32_t> ends_of_particle_start_;  ///< particles + 1 entries
   std::vector<PairEnds> pair_ends_;

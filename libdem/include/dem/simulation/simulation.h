@@ -107,7 +107,8 @@ class Simulation {
     Vec3 force_on_i_N = Vec3::Zero();
     Vec3 torque_N_m[2] = {Vec3::Zero(), Vec3::Zero()};
   };
-  /// The touching contacts of one kind (pair or wall), one interaction and one thread.
+  /// The touching contacts of one work item (a chunk of candidates) and one interaction; in
+  /// groups_ by item, then interaction, whatever the number of threads.
   struct Group {
     ContactBatch batch;
     std::vector<ContactRef> refs;
@@ -142,14 +143,18 @@ class Simulation {
   void apply_motions();
   void kick_drift_half();
   void compute_forces(ThenMove then);
-  void gather_pair_contacts(int thread, int team, ThreadState& state);
-  void gather_wall_contacts(int thread, int team, ThreadState& state);
-  void evaluate_groups(int thread, ThreadState& state);
+  /// A chunk of a candidate list: pairs()[begin, end), or wall_candidates()[wall][begin, end).
+  struct WorkItem {
+    int wall;  ///< -1: pairs
+    std::size_t begin, end;
+  };
+  void plan_work_items();
+  void gather_pair_contacts(std::size_t item, ThreadState& state);
+  void gather_wall_contacts(std::size_t item, ThreadState& state);
+  void evaluate_item(std::size_t item, ThreadState& state);
   void compute_loads(Group& group) const;
   void sum_forces(ThenMove then, int thread, int team, ThreadState& state);
-  std::size_t group_index(int kind, int interaction, int thread) const {
-    return (static_cast<std::size_t>(kind) * interactions_.size() + interaction) * threads_in_step_ + thread;
-  }
+  std::size_t group_index(std::size_t item, int interaction) const { return item * interactions_.size() + interaction; }
 
   SimulationSettings settings_;
   ParticleStore particles_;
@@ -169,7 +174,8 @@ class Simulation {
   double time_s_ = 0.0, force_time_s_ = 0.0;
   std::uint64_t step_count_ = 0;
   std::size_t rebuilds_since_sort_ = 0;
-  int threads_in_step_ = 1;
+  std::vector<WorkItem> items_;
+  std::size_t pair_items_ = 0;  ///< items_[0, pair_items_) are pair chunks, the rest wall chunks
   bool started_ = false;
   bool has_gravity_ = false;
   bool has_torque_ = true;

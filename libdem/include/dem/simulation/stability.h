@@ -98,12 +98,12 @@ struct ImpactOutcome {
 ImpactOutcome stability_impact(const ImpactCase& c, const InteractionTable& table, Integrator integrator,
                              double time_step_s);
 
-/// Largest stable dt of a case, by doubling or halving from `guess_s` and bisection to 2%:
-/// assumes stability is lost once, at one dt. Infinity when the case cannot be checked (no
-/// impact speed and no stiffness), 0 when even a resolved impact fails the criteria (an overlap
-/// above the allowed fraction at the impact speed).
+/// Largest stable dt of a case: the first unstable dt of a scan up from 0.01 sqrt(m*/k_max) in
+/// steps of 15% (halving below it if even that is unstable), refined by bisection to 2%.
+/// Infinity when the case cannot be checked (no impact speed), 0 when even a resolved impact
+/// fails the criteria (an overlap above the allowed fraction at the impact speed).
 double measured_stability_limit_s(const ImpactCase& c, const InteractionTable& table, Integrator integrator,
-                                  const StabilityCriteria& criteria, double guess_s);
+                                  const StabilityCriteria& criteria);
 
 struct ImpactCaseReport {
   ImpactCase impact;

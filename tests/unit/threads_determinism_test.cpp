@@ -1,0 +1,109 @@
+// Threads change nothing: a small mill-like scene (a pot, a turning blade of prescribed balls,
+// frictional Hertz contacts, gravity, spatial sorting switched on) run for a few hundred steps
+// with 1 and with 2 threads gives bitwise the same state, forces and contact totals. Each
+// particle sums its contacts in the neighbour list's order and every split of the work is fixed,
+// so no tolerance is needed; a difference in the last bit would grow and show here.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "dem/contact/contact_law_spec.h"
+#include "dem/core/error.h"
+#include "support/accounting_scenes.h"
+#include "support/scenes.h"
+
+using namespace dem;
+
+namespace {
+
+struct Outcome {
+  std::vector<ParticleId> id;
+  std::vector<Vec3> x, v, w, f;
+  ContactTotals totals;
+  std::size_t rebuilds = 0;
+  double contact_force_sum_N = 0.0;
+};
+
+/// 2,600 balls of 1.5 mm in a pot of 30 mm radius: a simple cubic lattice pressed by 1 um at
+/// every contact (and onto the floor), with random velocities and spins, around a blade of 9
+/// prescribed balls turning at 600 rpm.
+Outcome run(int threads, Integrator integrator, int steps) {
+  ContactLawSpec law;
+  law.normal.incremental = true;
+  law.tangential = {TangentialModel::linear_ratio, 0.2};
+  law.damping.rule = DampingRule::study;
+  law.friction_coefficient = 0.2;
+  SimulationSettings settings{2e-6, integrator, {0, 0, -9.81}, 3e-4};
+  settings.threads = threads;
+  settings.spatial_sort_every_rebuilds = 2;
+  settings.spatial_sort_min_particles = 1000;
+  auto sim = test::one_material(settings, law);
+  test::add_pot(*sim, 0.03, 0.1);
+  const double r = 1.5e-3, pitch = 2 * r - 1e-6, blade_z = r + 3 * pitch;
+  std::vector<double> radii;
+  for (int k = 0; k < 9; ++k) radii.push_back(0.004 + 0.003 * k);
+  test::add_blade(*sim, radii, blade_z, r, RotationSchedule{600.0, 0.0});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double density = sim->interactions().materials()[0].density_kg_per_m3;
+  for (int k = 0; sim->particles().size() < 2609; ++k) {
+    const int i = k % 19, j = (k / 19) % 19, l = k / 361;
+    const Vec3 x(pitch * (i - 9), pitch * (j - 9), r - 1e-6 + pitch * l);
+    if (std::hypot(x.x(), x.y()) > 0.0285) continue;
+    bool clear = true;
+    for (double b : radii) clear = clear && (x - Vec3(b, 0, blade_z)).norm() > 2 * r + 5e-5;
+    if (!clear) continue;
+    sim->particles().add({-1, 0, r, density, x, Vec3(u(rng), u(rng), u(rng)) * 0.3, Vec3(u(rng), u(rng), u(rng)) * 50.0});
+  }
+  for (int s = 0; s < steps; ++s) sim->step();
+
+  Outcome out;
+  const ParticleStore& p = sim->particles();
+  // By stable id: the store is reordered by the spatial sort.
+  for (ParticleId id = 0; id < static_cast<ParticleId>(p.size()); ++id) {
+    const std::uint32_t k = p.index_of(id);
+    out.id.push_back(id);
+    out.x.push_back(p.position_m[k]);
+    out.v.push_back(p.velocity_m_per_s[k]);
+    out.w.push_back(p.angular_velocity_rad_per_s[k]);
+    out.f.push_back(p.force_N[k]);
+  }
+  out.totals = sim->contact_totals();
+  out.rebuilds = sim->neighbours().rebuild_count();
+  out.contact_force_sum_N = test::contact_force_sum(*sim);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Threads: 1 and 2 threads give bitwise the same run", "[simulation][threads]") {
+  for (Integrator integrator : {Integrator::velocity_verlet, Integrator::forward_euler}) {
+    INFO(to_string(integrator));
+    const Outcome one = run(1, integrator, 300), two = run(2, integrator, 300);
+    // The run must have done what the test is about: many contacts, rebuilds and sorts.
+    REQUIRE(one.totals.pair_contacts > 500);
+    REQUIRE(one.totals.wall_contacts > 50);
+    REQUIRE(one.rebuilds >= 3);
+    CHECK(two.rebuilds == one.rebuilds);
+    CHECK(two.totals.pair_contacts == one.totals.pair_contacts);
+    CHECK(two.totals.wall_contacts == one.totals.wall_contacts);
+    CHECK(two.totals.elastic_energy_J == one.totals.elastic_energy_J);
+    CHECK(two.totals.friction_power_W == one.totals.friction_power_W);
+    CHECK(two.contact_force_sum_N == one.contact_force_sum_N);
+    std::size_t differing = 0;
+    for (std::size_t k = 0; k < one.x.size(); ++k)
+      differing += one.x[k] != two.x[k] || one.v[k] != two.v[k] || one.w[k] != two.w[k] || one.f[k] != two.f[k];
+    CHECK(differing == 0);
+  }
+}
+
+TEST_CASE("Threads: a thread count below zero is refused", "[simulation][threads]") {
+  SimulationSettings settings;
+  settings.threads = -1;
+  CHECK_THROWS_AS(Simulation(settings), InputError);
+  Simulation sim(SimulationSettings{});
+  CHECK_THROWS_AS(sim.set_thread_count(-2), InputError);
+  sim.set_thread_count(2);
+  CHECK(sim.thread_count() == 2);
+}
