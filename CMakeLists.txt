@@ -26,10 +26,10 @@ endif()
 if(DEM_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
-    add_subdirectory(bench)
+    add_subdirectory(tests/bench)
   endif()
   if(TARGET dem_io)
-    add_subdirectory(bench/mill)  # the mill benchmark needs only dem::io
+    add_subdirectory(tests/bench/mill)  # the mill benchmark needs only dem::io
   endif()
 endif()
 add_subdirectory(examples)

@@ -182,7 +182,8 @@ TEST_CASE("Energy ledger: with the built-in tangential springs the particles' wo
   }
 }
 
-TEST_CASE("Energy ledger: Euler schemes close to first order in dt", "[accounting][energy]") {
+TEST_CASE("Energy ledger: forward Euler closes to first order in dt, symplectic Euler to second",
+          "[accounting][energy]") {
   ContactLawSpec law;
   law.damping = {DampingRule::restitution, 0.7};
   for (Integrator integrator : {Integrator::symplectic_euler, Integrator::forward_euler}) {
@@ -196,8 +197,11 @@ TEST_CASE("Energy ledger: Euler schemes close to first order in dt", "[accountin
     INFO("stirred: " << describe(stirred));
     CHECK(stirred.stirrer_work_J > 1e-6);
     CHECK(std::abs(stirred.particle_balance_error_J()) < 1e-9 * stirred.stirrer_work_J);
+    // Forward Euler's elastic energy gain is first order. Symplectic Euler's spring is
+    // near-conservative, and with the dashpots booked at the velocities the scheme moves with
+    // (energy_ledger.cpp) what is left closes at second order.
     const double order = std::log2(coarse.closure_error_J() / fine.closure_error_J());
-    CHECK(order == Approx(1.0).margin(0.25));
+    CHECK(order == Approx(integrator == Integrator::forward_euler ? 1.0 : 2.0).margin(0.25));
   }
 }
 

@@ -87,7 +87,13 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     dv = p.force_N[k] * (half_dt / p.mass_kg[k]);
     dw = p.torque_N_m[k] * (half_dt / p.moment_of_inertia_kg_m2[k]);
   };
-  double contact_power = 0.0;
+  // The law reports its dissipation at the velocities it was evaluated with; the scheme moves the
+  // bodies with v_rel below. A dissipative force is along its own velocity (a dashpot) or against
+  // the slip (Coulomb), so its power at v_rel is the law's power scaled by the projection of v_rel
+  // on the law's velocity: the dissipation the scheme applies, to the order of the contact work.
+  // (Reference mill, 10 ms, closure error in % of the stirrer work: with the law's velocities
+  // 7.3 velocity Verlet, 12.8 forward Euler; so 1.1 and 6.2; docs/outputs.md.)
+  double contact_power = 0.0, normal_damping_power = 0.0, tangential_damping_power = 0.0, friction_power = 0.0;
   sim.for_each_contact([&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& r) {
     Vec3 dv_i = Vec3::Zero(), dw_i = Vec3::Zero(), dv_j = Vec3::Zero(), dw_j = Vec3::Zero();
     half_kick(ref.i, dv_i, dw_i);
@@ -97,6 +103,15 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     const Vec3 w_rel = kin.relative_angular_velocity_rad_per_s + dw_i - dw_j;
     contact_power +=
         (r.normal_force_N * kin.normal + r.tangential_force_N).dot(v_rel) + r.extra_torque_on_i_N_m.dot(w_rel);
+    const double rate = kin.overlap_rate_m_per_s;
+    if (rate != 0.0) normal_damping_power += r.normal_damping_power_W * (-v_rel.dot(kin.normal) / rate);
+    const Vec3& v_t = kin.tangential_velocity_m_per_s;
+    const double v_t2 = v_t.squaredNorm();
+    if (v_t2 > 0.0) {
+      const double scale = (v_rel - v_rel.dot(kin.normal) * kin.normal).dot(v_t) / v_t2;
+      tangential_damping_power += r.tangential_damping_power_W * scale;
+      friction_power += r.friction_power_W * scale;
+    }
   });
 
   const ContactTotals& c = sim.contact_totals();
@@ -104,9 +119,9 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   s.contact_W = contact_power;
   s.time_s = sim.force_time_s();
   s.elastic_J = c.elastic_energy_J;
-  s.normal_damping_W = c.normal_damping_power_W;
-  s.tangential_damping_W = c.tangential_damping_power_W;
-  s.friction_W = c.friction_power_W;
+  s.normal_damping_W = normal_damping_power;
+  s.tangential_damping_W = tangential_damping_power;
+  s.friction_W = friction_power;
   const bool complete = verlet || have_previous_state_;
   if (verlet) {
     s.translational_J = translational;

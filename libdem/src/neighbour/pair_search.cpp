@@ -33,12 +33,15 @@ void CellGrid::bin(const ParticleStore& p, double skin_m) {
   // Cell edge at least one interaction range; grow it if the box would need too many cells.
   double edge = 2.0 * r_max + skin_m;
   const Vec3 extent = hi - lo;
-  auto cells_along = [&](double e) { return Eigen::Vector3i((extent / e).array().floor().cast<int>() + 1); };
-  Eigen::Vector3i dims = cells_along(edge);
-  while (static_cast<double>(dims.x()) * dims.y() * dims.z() > 8.0 * n + 64) {
+  // Counted in double: a ball flung far away (an unstable run, a scene without walls) must grow
+  // the edge, not overflow the count.
+  auto cells_along = [&](double e) { return Vec3((extent / e).array().floor() + 1.0); };
+  Vec3 along = cells_along(edge);
+  while (along.prod() > 8.0 * n + 64) {
     edge *= 1.26;
-    dims = cells_along(edge);
+    along = cells_along(edge);
   }
+  const Eigen::Vector3i dims = along.cast<int>();
   for (int a = 0; a < 3; ++a) dims_[a] = dims[a];
   const std::size_t cell_count = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
   const double inverse_edge = 1.0 / edge;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <sstream>
 #include <string>
 
 #ifdef _OPENMP
@@ -104,6 +105,16 @@ void Simulation::start() {
 
 void Simulation::rebuild_neighbours() {
   ParticleStore& p = particles_;
+  // A run that went unstable between two guard checks reaches the grid with non-finite
+  // positions, which have no cell: stop it here, naming the ball.
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (p.position_m[k].allFinite()) continue;
+    std::ostringstream os;
+    os.precision(9);
+    os << "particle id " << p.id[k] << " has a non-finite position at t = " << time_s_ << " s (step "
+       << step_count_ + 1 << "), found by the neighbour rebuild: the run went unstable (see dem check)";
+    throw SimulationError(os.str());
+  }
   const int every = settings_.spatial_sort_every_rebuilds;
   // Reorder only right before a rebuild: the list then matches the new layout, and it carries the
   // histories over by stable id.

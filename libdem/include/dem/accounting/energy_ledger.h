@@ -7,7 +7,8 @@
 // W_stirrer is the work the prescribed balls (the stirrer) do on the media: minus the power of
 // the contact forces and torques acting on them, -sum(F.v + T.omega); for a rigid rotor this is
 // RotatingBody::drive_power_W. W_gravity = integral of sum m g.v over the integrated particles.
-// E_elastic and the dissipation powers are ContactTotals.
+// E_elastic is ContactTotals'; the dissipation powers are the law's, taken at the relative
+// velocities the scheme moves the bodies with (see energy_ledger.cpp).
 //
 // The closure error splits in two through W_contact, the work of the contact forces on all the
 // bodies they touch (sum over contacts of F.v_rel at the contact point, plus any extra torque
@@ -17,9 +18,9 @@
 //     for Verlet (see energy_ledger.cpp).
 //   contact balance error = dE_el + D + W_contact: work the contacts absorbed that they neither
 //     store nor report as dissipated. It holds the scheme's own energy error (forward Euler's
-//     gain; Verlet's dashpots evaluated on half-step velocities, first order in dt) and whatever
-//     a law's powers leave out (a tangential spring whose stiffness changes with the overlap, a
-//     spring truncated by the Coulomb cap or dropped when the contact ends).
+//     gain; an incremental Hertz force still non-zero when the overlap ends) and whatever a law's
+//     powers leave out (a tangential spring whose stiffness changes with the overlap, a spring
+//     truncated by the Coulomb cap or dropped when the contact ends).
 #include <cstdint>
 #include <optional>
 #include <vector>

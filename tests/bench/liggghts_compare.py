@@ -2,11 +2,11 @@
 """libdem beside LIGGGHTS 3.8 on the stirred-mill reference case, in one run, alternating.
 
     liggghts_compare.py BUILD_DIR [--work DIR] [--steps N] [--reps R] [--state FILE]
-                        [--settle-steps S] [--full] [--json OUT.json]
+                        [--settle-steps S] [--skin M] [--full] [--json OUT.json]
 
 Both codes run the same scene (../shared/bench/liggghts/in.mill.liggghts and
-bench/mill_liggghts_law.json: Hertz-Mindlin, restitution 0.051, dt 2e-6 s, skin 0.6 mm) from the
-same dense state, for the same N steps, on 1 and on 2 cores; libdem also runs the study's law
+tests/bench/mill_liggghts_law.json: Hertz-Mindlin, restitution 0.051, dt 2e-6 s, skin 0.6 mm) from the
+same dense state, with the same neighbour skin (--skin, default the deck's 0.6 mm), for the same N steps, on 1 and on 2 cores; libdem also runs the study's law
 (examples/stirred_mill.json). Each repetition runs every case once, in an order that rotates
 from one repetition to the next; the table gives medians over the repetitions and the ratios of
 medians. Timed: LIGGGHTS' "Loop time" and dem_mill_bench's wall time of its steps (neither
@@ -21,7 +21,7 @@ state with the blades at their t = 0 pose.
 count and reports the whole-run rate and that of its second half (0.1-0.2 s, the dense phase).
 
 Needs: liggghts and mpirun (apt-get install liggghts openmpi-bin), the build's
-bench/mill/dem_mill_bench, python3 (stdlib only).
+tests/bench/mill/dem_mill_bench, python3 (stdlib only).
 """
 import argparse
 import json
@@ -35,7 +35,7 @@ import subprocess
 import sys
 import time
 
-REPO = pathlib.Path(__file__).resolve().parent.parent
+REPO = pathlib.Path(__file__).resolve().parents[2]
 DECK_DIR = REPO.parent / "shared" / "bench" / "liggghts"
 PARTICLES = 17060
 
@@ -73,22 +73,23 @@ def write_data_file(lattice_data, state_csv, out_path):
     pathlib.Path(out_path).write_text("\n".join(out) + "\n")
 
 
-def liggghts_cmd(cores, steps, datafile):
+def liggghts_cmd(cores, steps, datafile, skin):
     base = ["liggghts", "-in", "in.mill.liggghts", "-var", "rpm", "300", "-var", "nsteps", str(steps),
-            "-var", "stats", "0", "-var", "datafile", datafile, "-log", "none"]
+            "-var", "stats", "0", "-var", "datafile", datafile, "-var", "skin", repr(skin), "-log", "none"]
     return base if cores == 1 else ["mpirun", "--allow-run-as-root", "-np", str(cores)] + base
 
 
-def time_liggghts(work, cores, steps, datafile):
-    out = run(liggghts_cmd(cores, steps, datafile), work, dict(os.environ, OMP_NUM_THREADS="1"))
+def time_liggghts(work, cores, steps, datafile, skin):
+    out = run(liggghts_cmd(cores, steps, datafile, skin), work, dict(os.environ, OMP_NUM_THREADS="1"))
     m = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", out)
     if not m:
         sys.exit("no 'Loop time' line in the LIGGGHTS output:\n" + out[-2000:])
     return float(m.group(1)), out
 
 
-def time_libdem(build, scene, threads, steps, state=None, extra=()):
-    cmd = [str(build / "bench" / "mill" / "dem_mill_bench"), str(scene), "--threads", str(threads), "--steps", str(steps)]
+def time_libdem(build, scene, threads, steps, skin, state=None, extra=()):
+    cmd = [str(build / "tests" / "bench" / "mill" / "dem_mill_bench"), str(scene), "--threads", str(threads), "--steps", str(steps),
+           "--set", f"neighbour.skin={skin!r}"]
     if state:
         cmd += ["--state", str(state)]
     result = json.loads(run(cmd + list(extra), REPO).strip().splitlines()[-1])
@@ -114,6 +115,7 @@ def main():
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--state", type=pathlib.Path)
     ap.add_argument("--settle-steps", type=int, default=50000)
+    ap.add_argument("--skin", type=float, default=0.0006, help="neighbour skin of both codes, m")
     ap.add_argument("--full", action="store_true")
     ap.add_argument("--json", type=pathlib.Path)
     args = ap.parse_args()
@@ -126,7 +128,7 @@ def main():
     for f in ("in.mill.liggghts", "gen_mill.py"):
         shutil.copy(DECK_DIR / f, work / f)
     run([sys.executable, "gen_mill.py", "mill.data"], work)
-    mindlin = REPO / "bench" / "mill_liggghts_law.json"
+    mindlin = REPO / "tests" / "bench" / "mill_liggghts_law.json"
     study = REPO / "examples" / "stirred_mill.json"
 
     state = args.state
@@ -134,7 +136,7 @@ def main():
         state = work / "dense_state.csv"
         if not state.exists():
             print(f"settling: libdem Hertz-Mindlin run of {args.settle_steps} steps from the lattice", flush=True)
-            time_libdem(build, mindlin, 2, args.settle_steps, extra=["--write-state", str(state)])
+            time_libdem(build, mindlin, 2, args.settle_steps, args.skin, extra=["--write-state", str(state)])
     write_data_file(work / "mill.data", state, work / "dense.data")
 
     cases = [("LIGGGHTS 3.8", "liggghts", 1), ("LIGGGHTS 3.8", "liggghts", 2),
@@ -146,16 +148,16 @@ def main():
         order = cases[rep % len(cases):] + cases[: rep % len(cases)]
         for name, code, cores in order:
             if code == "liggghts":
-                t, _ = time_liggghts(work, cores, args.steps, "dense.data")
+                t, _ = time_liggghts(work, cores, args.steps, "dense.data", args.skin)
             else:
                 t, details[(code, cores)] = time_libdem(build, mindlin if code == "mindlin" else study, cores, args.steps,
-                                                        state)
+                                                        args.skin, state)
             times[(code, cores)].append(t)
             print(f"rep {rep + 1}: {name}, {cores} core(s): {1e3 * t / args.steps:.3f} ms/step", flush=True)
 
     med = {k: statistics.median(v) for k, v in times.items()}
     rows = []
-    print(f"\n{args.steps} steps from the dense state, {args.reps} repetitions, medians")
+    print(f"\n{args.steps} steps from the dense state, skin {args.skin} m, {args.reps} repetitions, medians")
     print("| code | cores | ms/step | ns per particle-step per core | particle-steps/s | speed vs LIGGGHTS, same cores | speed-up 1 -> 2 |")
     print("|---|---|---|---|---|---|---|")
     for name, code, cores in cases:
@@ -174,11 +176,11 @@ def main():
         print("\nwhole case from the lattice, 100,000 steps (0.2 s), one run each")
         for name, code, cores in cases:
             if code == "liggghts":
-                t, out = time_liggghts(work, cores, 100000, "mill.data")
+                t, out = time_liggghts(work, cores, 100000, "mill.data", args.skin)
                 cpu = [float(m.group(2)) for m in re.finditer(r"^\s*(50000|100000)\s+\S+\s+\S+\s+(\S+)", out, re.M)]
                 second = cpu[1] - cpu[0] if len(cpu) == 2 else None
             else:
-                t, res = time_libdem(build, mindlin if code == "mindlin" else study, cores, 100000,
+                t, res = time_libdem(build, mindlin if code == "mindlin" else study, cores, 100000, args.skin,
                                      extra=["--split-at", "50000"])
                 second = res.get("second_wall_s")
             entry = {"code": name, "law": code, "cores": cores, "whole_run_s": t, "second_half_s": second}
@@ -186,7 +188,7 @@ def main():
             print(f"| {name} | {cores} | whole run {t:.1f} s ({1e3 * t / 1e5:.3f} ms/step) | 0.1-0.2 s: "
                   f"{'?' if second is None else f'{1e3 * second / 5e4:.3f} ms/step'} |", flush=True)
 
-    report = {"machine": machine(), "steps": args.steps, "reps": args.reps, "state": str(state), "table": rows,
+    report = {"machine": machine(), "steps": args.steps, "skin_m": args.skin, "reps": args.reps, "state": str(state), "table": rows,
               "full_runs": full, "libdem_run": {f"{k[0]}_{k[1]}": v for k, v in details.items()}}
     print("\nmachine:", json.dumps(report["machine"]))
     if args.json:

@@ -20,7 +20,7 @@ import statistics
 import subprocess
 import sys
 
-REPO = pathlib.Path(__file__).resolve().parent.parent
+REPO = pathlib.Path(__file__).resolve().parents[2]
 REFERENCE_MEDIA = 16736
 BALL_D = 3.0e-3
 
@@ -63,7 +63,7 @@ def main():
     ap.add_argument("--json", type=pathlib.Path)
     ap.add_argument("--png", type=pathlib.Path)
     args = ap.parse_args()
-    tool = args.build.resolve() / "bench" / "mill" / "dem_mill_bench"
+    tool = args.build.resolve() / "tests" / "bench" / "mill" / "dem_mill_bench"
     args.work.mkdir(parents=True, exist_ok=True)
     results = []
     for total in [int(x) for x in args.sizes.split(",")]:

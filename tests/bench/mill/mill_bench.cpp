@@ -1,5 +1,5 @@
 // dem_mill_bench: wall time of libdem on a scene file, for the side-by-side comparison with
-// LIGGGHTS (bench/liggghts_compare.py) and the cost-versus-size curve.
+// LIGGGHTS (tests/bench/liggghts_compare.py) and the cost-versus-size curve.
 //
 //   dem_mill_bench SCENE.json [--set key.path=value ...] [--threads T] [--steps N]
 //                  [--split-at STEP] [--state FILE] [--write-state FILE] [--driver DIR]
