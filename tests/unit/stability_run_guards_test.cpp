@@ -78,3 +78,18 @@ TEST_CASE("Run guards: a ball far faster than the guard's speed is named with it
   sim->particles().velocity_m_per_s[1] = {0, 300, 400};
   CHECK_THROWS_WITH(check_speeds(*sim, 20.0), Contains("particle id 1 moves at 500 m/s at t = 1e-08 s (step 1)"));
 }
+
+TEST_CASE("A ball gone non-finite between two guard checks is named by the next neighbour rebuild, and one flung "
+          "1e30 m away is binned",
+          "[stability][guard]") {
+  auto sim = test::one_material({1e-6, Integrator::velocity_verlet, Vec3::Zero(), 0.0}, ContactLawSpec{});
+  test::add_head_on_pair(*sim, radius, 2.0, 1e-3);
+  sim->step();
+  // Far but finite: the cell grid grows its edge instead of overflowing its cell count.
+  // (each position set below is beyond the skin from the last build: the next step rebuilds)
+  sim->particles().position_m[1] = {1e30, -1e30, 1e30};
+  CHECK_NOTHROW(sim->step());
+  sim->particles().position_m[1] = Vec3::Zero();
+  sim->particles().position_m[0].x() = std::nan("");
+  CHECK_THROWS_WITH(sim->step(), Contains("particle id 0 has a non-finite position at t = 3e-06 s (step 3)"));
+}

@@ -51,7 +51,31 @@ template <class T>
 std::size_t heap_bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
+
+/// Gives v room for `wanted` elements, reallocating (and emptying it) only when it has less or
+/// more than 1.5 times as much: growth by push_back doubles, and a group's contacts hold most of
+/// the memory of a dense packing (half of it was slack before).
+template <class T>
+void fit_room(std::vector<T>& v, std::size_t wanted) {
+  if (v.capacity() >= wanted && 2 * v.capacity() <= 3 * wanted) return;
+  std::vector<T>().swap(v);
+  v.reserve(wanted);
+}
 }  // namespace
+
+void Simulation::Group::restart() {
+  const std::size_t last = refs.size();
+  const std::size_t wanted = last + last / 8 + 8;
+  batch.clear();
+  refs.clear();
+  fit_room(batch.kinematics, wanted);
+  fit_room(batch.history, wanted);
+  fit_room(refs, wanted);
+  // Results and loads are resized to the batch, not appended to: they keep their size, so that the
+  // resize does not construct them anew every step.
+  fit_room(batch.result, wanted);
+  fit_room(loads, wanted);
+}
 
 Simulation::Simulation(SimulationSettings settings) : settings_(settings) {
   if (!(settings_.time_step_s > 0.0) || !std::isfinite(settings_.time_step_s))
@@ -211,10 +235,7 @@ void Simulation::compute_forces(ThenMove then) {
   const std::size_t interactions = interactions_.size();
   plan_work_items();
   groups_.resize(items_.size() * interactions);
-  for (Group& g : groups_) {
-    g.batch.clear();
-    g.refs.clear();
-  }
+  for (Group& g : groups_) g.restart();
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
   end_loads_.resize(neighbours_->end_count());

@@ -113,6 +113,8 @@ class Simulation {
     ContactBatch batch;
     std::vector<ContactRef> refs;
     std::vector<ContactLoad> loads;
+    /// Empties the group for a new step, its capacity fitted to the contacts of the last one.
+    void restart();
   };
   /// What a candidate's end (NeighbourList::ends_of) gets this step: the load
   /// loads_of_group_[group][position], as partner i or j (role). An end whose candidate does not
