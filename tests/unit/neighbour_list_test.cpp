@@ -65,6 +65,13 @@ TEST_CASE("CellGrid finds exactly the brute-force pairs", "[neighbour]") {
                           << r.size());
         CHECK(std::adjacent_find(f.begin(), f.end()) == f.end());  // no pair twice
         CHECK(f == r);
+        // Split over threads, the same pairs in the same order (the force sums follow it).
+        for (int threads : {2, 3}) {
+          std::vector<IndexPair> split;
+          grid.find_pairs(p, skin, split, threads);
+          CHECK(std::equal(split.begin(), split.end(), fast.begin(), fast.end(),
+                           [](IndexPair a, IndexPair b) { return a.i == b.i && a.j == b.j; }));
+        }
         // The definition of pair_search.h, checked here too: surfaces closer than the skin,
         // not both prescribed.
         std::size_t expected = 0;

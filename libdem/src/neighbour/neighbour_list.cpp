@@ -39,7 +39,7 @@ bool NeighbourList::needs_rebuild(const ParticleStore& p) const {
 }
 
 void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::unique_ptr<Wall>>& walls,
-                            double time_s) {
+                            double time_s, int threads) {
   // now_index[k]: dense index now of the particle that was at k at the last build (a reorder of
   // the store since then has moved it; matched by stable id).
   std::vector<std::uint32_t> now_index(id_at_build_.size());
@@ -48,7 +48,7 @@ void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::uniqu
   else
     for (std::size_t k = 0; k < now_index.size(); ++k) now_index[k] = p.index_of(id_at_build_[k]);
 
-  carry_pair_histories(p, now_index);
+  carry_pair_histories(p, now_index, threads);
   build_wall_candidates(p, walls, time_s, now_index);
   build_ends(p.size());
   position_at_build_m_ = p.position_m;
@@ -64,7 +64,8 @@ void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::uniqu
   release(all_indices_);
 }
 
-void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index) {
+void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index,
+                                         int threads) {
   // The touching pairs of the last build, by their first partner now: O(1) look-up per new pair.
   const std::size_t n = p.size();
   kept_start_.assign(n + 2, 0);
@@ -80,10 +81,11 @@ void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vect
   }
   // kept_start_[k] .. kept_start_[k + 1] now holds the kept pairs whose first partner is k.
 
-  grid_.find_pairs(p, skin_m_, found_);
+  grid_.find_pairs(p, skin_m_, found_, threads);
   pairs_.resize(found_.size());
   pair_touching_.assign(found_.size(), 0);
   pair_histories_.assign(found_.size(), ContactHistory{});
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t u = 0; u < found_.size(); ++u) {
     const IndexPair& f = found_[u];
     pairs_[u] = {f.i, f.j};

@@ -63,10 +63,32 @@ void CellGrid::bin(const ParticleStore& p, double skin_m) {
   cell_start_.pop_back();  // cell_start_[c] .. cell_start_[c + 1]: the particles of cell c
 }
 
-void CellGrid::find_pairs(const ParticleStore& p, double skin_m, std::vector<IndexPair>& out) {
+void CellGrid::find_pairs(const ParticleStore& p, double skin_m, std::vector<IndexPair>& out, int threads) {
   out.clear();
   if (p.size() < 2) return;
   bin(p, skin_m);
+  const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+  if (threads <= 1) {
+    find_pairs_in_cells(p, skin_m, 0, cells, out);
+    return;
+  }
+  found_by_thread_.resize(threads);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int t = 0; t < threads; ++t) {
+    found_by_thread_[t].clear();
+    find_pairs_in_cells(p, skin_m, cells * t / threads, cells * (t + 1) / threads, found_by_thread_[t]);
+  }
+  std::size_t total = 0;
+  for (const auto& part : found_by_thread_) total += part.size();
+  out.reserve(total);
+  for (auto& part : found_by_thread_) {
+    out.insert(out.end(), part.begin(), part.end());
+    std::vector<IndexPair>().swap(part);  // scratch as large as the list: released like NeighbourList's
+  }
+}
+
+void CellGrid::find_pairs_in_cells(const ParticleStore& p, double skin_m, std::size_t first, std::size_t last,
+                                   std::vector<IndexPair>& out) const {
   const int nx = dims_[0], ny = dims_[1], nz = dims_[2];
   // Half stencil: each cell against itself and the 13 neighbours that come after it, so every
   // pair of cells is visited once.
@@ -81,23 +103,21 @@ void CellGrid::find_pairs(const ParticleStore& p, double skin_m, std::vector<Ind
   auto check = [&](std::uint32_t a, std::uint32_t b) {
     if (close_enough(p, a, b, skin_m)) out.push_back(a < b ? IndexPair{a, b} : IndexPair{b, a});
   };
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) {
-        const std::size_t cell = (static_cast<std::size_t>(z) * ny + y) * nx + x;
-        const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
-        if (begin == end) continue;
-        for (std::uint32_t s = begin; s < end; ++s)
-          for (std::uint32_t t = s + 1; t < end; ++t) check(sorted_[s], sorted_[t]);
-        for (const Offset& o : forward) {
-          const int xx = x + o.dx, yy = y + o.dy, zz = z + o.dz;
-          if (xx < 0 || xx >= nx || yy < 0 || yy >= ny || zz >= nz) continue;
-          const std::size_t other = (static_cast<std::size_t>(zz) * ny + yy) * nx + xx;
-          const std::uint32_t other_begin = cell_start_[other], other_end = cell_start_[other + 1];
-          for (std::uint32_t s = begin; s < end; ++s)
-            for (std::uint32_t t = other_begin; t < other_end; ++t) check(sorted_[s], sorted_[t]);
-        }
-      }
+  for (std::size_t cell = first; cell < last; ++cell) {
+    const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
+    if (begin == end) continue;
+    const int x = static_cast<int>(cell % nx), y = static_cast<int>(cell / nx % ny), z = static_cast<int>(cell / nx / ny);
+    for (std::uint32_t s = begin; s < end; ++s)
+      for (std::uint32_t t = s + 1; t < end; ++t) check(sorted_[s], sorted_[t]);
+    for (const Offset& o : forward) {
+      const int xx = x + o.dx, yy = y + o.dy, zz = z + o.dz;
+      if (xx < 0 || xx >= nx || yy < 0 || yy >= ny || zz >= nz) continue;
+      const std::size_t other = (static_cast<std::size_t>(zz) * ny + yy) * nx + xx;
+      const std::uint32_t other_begin = cell_start_[other], other_end = cell_start_[other + 1];
+      for (std::uint32_t s = begin; s < end; ++s)
+        for (std::uint32_t t = other_begin; t < other_end; ++t) check(sorted_[s], sorted_[t]);
+    }
+  }
 }
 
 void CellGrid::cell_order(const ParticleStore& p, double skin_m, std::vector<std::uint32_t>& out) {

@@ -147,7 +147,7 @@ void Simulation::rebuild_neighbours() {
     p.reorder(neighbours_->spatial_order(p));
     rebuilds_since_sort_ = 0;
   }
-  neighbours_->rebuild(p, walls_, time_s_);
+  neighbours_->rebuild(p, walls_, time_s_, threads_for_step());
   ++rebuilds_since_sort_;
   rebuild_due_ = false;
 }

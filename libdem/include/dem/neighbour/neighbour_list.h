@@ -60,7 +60,8 @@ class NeighbourList {
     return (x_m - position_at_build_m_[k]).squaredNorm() > 0.25 * skin_m_ * skin_m_;
   }
   /// Rebuilds the candidate lists and carries the histories of touching contacts over.
-  void rebuild(const ParticleStore& particles, const std::vector<std::unique_ptr<Wall>>& walls, double time_s);
+  void rebuild(const ParticleStore& particles, const std::vector<std::unique_ptr<Wall>>& walls, double time_s,
+               int threads = 1);
 
   const std::vector<PairCandidate>& pairs() const { return pairs_; }
   /// pair_touching()[u]: whether pairs()[u] touched at the last force evaluation (0 or 1).
@@ -90,7 +91,7 @@ class NeighbourList {
   std::size_t memory_bytes() const;
 
  private:
-  void carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index);
+  void carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index, int threads);
   void build_wall_candidates(const ParticleStore& p, const std::vector<std::unique_ptr<Wall>>& walls, double time_s,
                              const std::vector<std::uint32_t>& now_index);
   void build_ends(std::size_t particles);

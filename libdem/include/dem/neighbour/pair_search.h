@@ -20,7 +20,9 @@ void find_pairs_brute_force(const ParticleStore& particles, double skin_m, std::
 /// O(N). Keeps its buffers between calls.
 class CellGrid {
  public:
-  void find_pairs(const ParticleStore& particles, double skin_m, std::vector<IndexPair>& out);
+  /// The pairs come out in cell order whatever the number of threads (each thread searches a
+  /// contiguous range of cells; the ranges are joined in order).
+  void find_pairs(const ParticleStore& particles, double skin_m, std::vector<IndexPair>& out, int threads = 1);
   /// The particles in cell order (cells z-major, then y, then x): a permutation for
   /// ParticleStore::reorder that puts spatial neighbours next to each other in memory.
   void cell_order(const ParticleStore& particles, double skin_m, std::vector<std::uint32_t>& out);
@@ -30,8 +32,13 @@ class CellGrid {
   /// Sorts the particles into cells of edge >= largest diameter + skin.
   void bin(const ParticleStore& particles, double skin_m);
 
+  /// Appends the pairs of cells [first, last) (z-major index) to out.
+  void find_pairs_in_cells(const ParticleStore& particles, double skin_m, std::size_t first, std::size_t last,
+                           std::vector<IndexPair>& out) const;
+
   int dims_[3] = {0, 0, 0};
   std::vector<std::uint32_t> cell_start_, sorted_;
+  std::vector<std::vector<IndexPair>> found_by_thread_;
 };
 
 }  // namespace dem
