@@ -60,10 +60,12 @@ void BM_step(benchmark::State& state, LawCase law_case) {
 }
 
 BENCHMARK_CAPTURE(BM_contact_law, hertz_ratio, LawCase::hertz_ratio);
+BENCHMARK_CAPTURE(BM_contact_law, hertz_frictionless, LawCase::hertz_frictionless);
 BENCHMARK_CAPTURE(BM_contact_law, hertz_mindlin, LawCase::hertz_mindlin);
 BENCHMARK_CAPTURE(BM_contact_law, linear_none, LawCase::linear_none);
 BENCHMARK_CAPTURE(BM_contact_law, user_linear, LawCase::user_linear);
 BENCHMARK_CAPTURE(BM_step, hertz_ratio, LawCase::hertz_ratio)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_step, hertz_frictionless, LawCase::hertz_frictionless)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_step, hertz_mindlin, LawCase::hertz_mindlin)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_step, linear_none, LawCase::linear_none)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_step, user_linear, LawCase::user_linear)->Unit(benchmark::kMillisecond);

@@ -42,7 +42,7 @@ inline void add_dense_packing(ParticleStore& store, std::size_t n, int material,
         }
 }
 
-enum class LawCase { hertz_ratio, hertz_mindlin, linear_none, user_linear };
+enum class LawCase { hertz_ratio, hertz_frictionless, hertz_mindlin, linear_none, user_linear };
 
 inline ContactLawSpec law_spec(LawCase c) {
   ContactLawSpec s;
@@ -52,6 +52,10 @@ inline ContactLawSpec law_spec(LawCase c) {
       s.tangential = {TangentialModel::linear_ratio, 0.2};
       s.damping.rule = DampingRule::study;
       s.friction_coefficient = 0.2;
+      break;
+    case LawCase::hertz_frictionless:  // the same normal law, no tangential force: what friction costs
+      s.normal.incremental = true;
+      s.damping.rule = DampingRule::study;
       break;
     case LawCase::hertz_mindlin:
       s.tangential.model = TangentialModel::mindlin;

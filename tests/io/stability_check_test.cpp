@@ -129,7 +129,7 @@ TEST_CASE("Stability check: real alumina stiffness with an auto step runs and st
   CHECK(summary["stability"]["time_step_rule"] == "auto");
   const json& energy = summary["energy"];
   check_particle_balance(energy, energy["stirrer_work_J"].get<double>());
-  // Forward Euler's first-order energy error at the contacts: 7% of the stirrer's work at this
+  // Forward Euler's first-order energy error at the contacts: 3% of the stirrer's work at this
   // step (docs/stability.md); an unstable run is stopped long before it reaches 50%.
   CHECK(energy["relative_closure_error"].get<double>() < 0.15);
 }
@@ -186,7 +186,7 @@ TEST_CASE("Stability check: a 50 m/s head-on impact at the auto step", "[io][sta
     const double closure = at_auto["energy"]["closure_error_J"], closure_half = halved["energy"]["closure_error_J"];
     INFO("closure at dt " << closure << " J, at dt/2 " << closure_half << " J, impact energy " << energy_J << " J");
     CHECK(closure < 0.3 * energy_J);
-    CHECK(closure_half / closure > 0.3);  // first order: 0.5 (measured 0.41); second order would be 0.25
+    CHECK(closure_half / closure > 0.3);  // first order: 0.5 (measured 0.38); second order would be 0.25
     CHECK(closure_half / closure < 0.7);
     check_particle_balance(at_auto["energy"], energy_J);
   }
