@@ -21,10 +21,6 @@ struct Overlap {
   InitialOverlap info;
 };
 
-double inverse_mass(const ParticleStore& p, std::uint32_t k) {
-  return p.motion[k] == Motion::integrated ? 1.0 / p.mass_kg[k] : 0.0;
-}
-
 /// Calls f(Overlap&) for every deep overlap of the current positions.
 template <class F>
 void for_each_deep_overlap(const Simulation& sim, const SpeedBounds& speeds, F&& f) {
@@ -56,8 +52,8 @@ void for_each_deep_overlap(const Simulation& sim, const SpeedBounds& speeds, F&&
     o.overlap_m = p.radius_m[o.i] + p.radius_m[o.j] - dist;
     if (!(o.overlap_m > 0.0)) continue;
     if (dist > 0.0) o.normal = d / dist;
-    o.inverse_mass_i = inverse_mass(p, o.i);
-    o.inverse_mass_j = inverse_mass(p, o.j);
+    o.inverse_mass_i = p.inverse_mass_per_kg(o.i);
+    o.inverse_mass_j = p.inverse_mass_per_kg(o.j);
     o.info.particle_a = p.id[o.i];
     o.info.particle_b = p.id[o.j];
     o.info.kind = p.motion[o.j] == Motion::integrated ? ContactKind::ball_ball : ContactKind::ball_blade;
@@ -80,7 +76,7 @@ void for_each_deep_overlap(const Simulation& sim, const SpeedBounds& speeds, F&&
       // A centre beyond the wall is a ball outside the domain: check_containment's to report.
       if (!(o.overlap_m > 0.0) || !wall.contains(p.position_m[o.i])) continue;
       o.normal = nearest[n].normal;
-      o.inverse_mass_i = inverse_mass(p, o.i);
+      o.inverse_mass_i = p.inverse_mass_per_kg(o.i);
       o.info.particle_a = p.id[o.i];
       o.info.wall = wall.name();
       o.info.kind = ContactKind::ball_wall;

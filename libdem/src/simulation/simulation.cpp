@@ -43,10 +43,6 @@ Range share(std::size_t n, int t, int threads) {
   return {n * static_cast<std::size_t>(t) / threads, n * static_cast<std::size_t>(t + 1) / threads};
 }
 
-double inverse_mass(const ParticleStore& p, std::uint32_t k) {
-  return p.motion[k] == Motion::integrated ? 1.0 / p.mass_kg[k] : 0.0;
-}
-
 template <class T>
 std::size_t heap_bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
@@ -148,6 +144,7 @@ void Simulation::rebuild_neighbours() {
     rebuilds_since_sort_ = 0;
   }
   neighbours_->rebuild(p, walls_, time_s_, threads_for_step());
+  end_loads_stale_ = true;
   ++rebuilds_since_sort_;
   rebuild_due_ = false;
 }
@@ -238,7 +235,14 @@ void Simulation::compute_forces(ThenMove then) {
   for (Group& g : groups_) g.restart();
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
-  end_loads_.resize(neighbours_->end_count());
+  // After a rebuild every end points at the zero load; from then on the gather writes only the
+  // ends of candidates that touch or stopped touching (two thirds of the candidates of a dense
+  // packing stay apart from one step to the next).
+  if (end_loads_stale_ || end_loads_zero_ != groups_.size()) {
+    end_loads_zero_ = groups_.size();
+    end_loads_.assign(neighbours_->end_count(), {static_cast<std::uint32_t>(end_loads_zero_), 0, 0});
+    end_loads_stale_ = false;
+  }
   loads_of_group_.assign(groups_.size() + 1, nullptr);
   loads_of_group_.back() = &zero_load_;
   thread_state_.resize(threads);
@@ -335,8 +339,8 @@ void Simulation::gather_pair_contacts(std::size_t item, ThreadState& state) {
       if (touching[u]) {
         touching[u] = 0;
         histories[u] = ContactHistory{};
+        not_touching(u);
       }
-      not_touching(u);
       continue;
     }
     const int g = interactions_.index(p.material[c.i], p.material[c.j]);
@@ -361,7 +365,7 @@ void Simulation::gather_pair_contacts(std::size_t item, ThreadState& state) {
     k.tangential_velocity_m_per_s = v_rel - v_n * k.normal;
     k.relative_angular_velocity_rad_per_s = p.angular_velocity_rad_per_s[c.i] - p.angular_velocity_rad_per_s[c.j];
     k.effective_radius_m = p.radius_m[c.i] * p.radius_m[c.j] / reach;
-    k.effective_mass_kg = 1.0 / (inverse_mass(p, c.i) + inverse_mass(p, c.j));
+    k.effective_mass_kg = 1.0 / (p.inverse_mass_per_kg(c.i) + p.inverse_mass_per_kg(c.j));
     k.time_step_s = dt;
     const std::size_t gi = group_index(item, g);
     Group& group = groups_[gi];
@@ -401,8 +405,8 @@ void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
       if (c.touching) {
         c.touching = false;
         c.history = ContactHistory{};
+        end_loads_[ends[k]] = not_touching;
       }
-      end_loads_[ends[k]] = not_touching;
       continue;
     }
     const int g = interactions_.index(p.material[c.i], wall_material);

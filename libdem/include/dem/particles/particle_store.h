@@ -43,6 +43,8 @@ class ParticleStore {
   void reorder(const std::vector<std::uint32_t>& new_order);
 
   std::size_t integrated_count() const;
+  /// 1/m of an integrated particle, 0 of a prescribed one (it moves as if of infinite mass).
+  double inverse_mass_per_kg(std::size_t k) const { return motion[k] == Motion::integrated ? 1.0 / mass_kg[k] : 0.0; }
   /// Heap bytes held by the store (its arrays and the id-to-index map).
   std::size_t memory_bytes() const;
   /// Changes whenever a particle is added or the store is reordered, so that a user of dense

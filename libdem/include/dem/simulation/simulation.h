@@ -166,6 +166,8 @@ class Simulation {
   std::unique_ptr<NeighbourList> neighbours_;
   std::vector<Group> groups_;
   std::vector<EndLoad> end_loads_;
+  bool end_loads_stale_ = true;      ///< the list was rebuilt since end_loads_ was last reset
+  std::size_t end_loads_zero_ = 0;   ///< the zero load's group index at that reset
   std::vector<const ContactLoad*> loads_of_group_;  ///< groups_.size() + 1 entries; the last is zero_load_
   ContactLoad zero_load_;
   std::vector<ThreadState> thread_state_;
