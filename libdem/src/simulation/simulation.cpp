@@ -35,12 +35,28 @@ int team_size() {
 #endif
 }
 
-/// Thread t's share [begin, end) of n items: contiguous, in thread order (a static schedule).
 struct Range {
   std::size_t begin, end;
 };
-Range share(std::size_t n, int t, int threads) {
-  return {n * static_cast<std::size_t>(t) / threads, n * static_cast<std::size_t>(t + 1) / threads};
+
+/// Thread t's particles [begin, end) of the force sum: as many candidate ends (plus one per
+/// particle, its move) as the others', a particle's ends being its share of the sum's work.
+Range share_by_ends(const NeighbourList& list, std::size_t n, int t, int team) {
+  if (team == 1) return {0, n};
+  const double total = static_cast<double>(list.end_count() + n);
+  auto first_at = [&](int u) -> std::size_t {
+    if (u == 0) return 0;
+    if (u == team) return n;
+    const double target = total * u / team;
+    std::size_t lo = 0, hi = n;  // first k with ends before k + k >= target
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (list.ends_of(static_cast<std::uint32_t>(mid)).begin + mid < target) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  };
+  return {first_at(t), first_at(t + 1)};
 }
 
 template <class T>
@@ -255,14 +271,14 @@ void Simulation::compute_forces(ThenMove then) {
   bool failed = false;
   auto pass = [&](int t, int team) {
     ThreadState& state = thread_state_[t];
-    // Pair chunks and wall chunks are shared out separately: their costs differ.
-    const Range pair_share = share(pair_items_, t, team);
-    for (std::size_t q = pair_share.begin; q < pair_share.end; ++q) {
+    // Items are dealt out in turn, pair chunks and wall chunks separately (their costs differ):
+    // the list is in cell order, so contiguous halves would give one thread the dense bottom of
+    // a bed and the other its sparse top (a quarter of a 2-thread step was spent waiting).
+    for (std::size_t q = t; q < pair_items_; q += team) {
       gather_pair_contacts(q, state);
       evaluate_item(q, state);
     }
-    const Range wall_share = share(items_.size() - pair_items_, t, team);
-    for (std::size_t q = pair_items_ + wall_share.begin; q < pair_items_ + wall_share.end; ++q) {
+    for (std::size_t q = pair_items_ + t; q < items_.size(); q += team) {
       gather_wall_contacts(q, state);
       evaluate_item(q, state);
     }
@@ -482,7 +498,7 @@ void Simulation::sum_forces(ThenMove then, int t, int team, ThreadState& state) 
   const Vec3 gravity = settings_.gravity_m_per_s2;
   const bool torque = has_torque_;
   const double sign[2] = {1.0, -1.0};
-  const Range range = share(n, t, team);
+  const Range range = share_by_ends(list, n, t, team);
   for (std::size_t k = range.begin; k < range.end; ++k) {
     const bool integrated = p.motion[k] == Motion::integrated;
     Vec3 force = (has_gravity_ && integrated) ? Vec3(p.mass_kg[k] * gravity) : Vec3::Zero();
