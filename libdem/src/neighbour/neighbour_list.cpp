@@ -55,8 +55,8 @@ void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::uniqu
   id_at_build_ = p.id;
   layout_version_at_build_ = p.layout_version();
   ++rebuild_count_;
-  // The scratch of a build is as large as the lists: give it back (a rebuild every ~100 steps
-  // allocates it again at no measurable cost).
+  // The scratch of a build is as large as the lists: give it back (allocating it again at each
+  // rebuild costs 1-2% of a mill run's samples, in page faults).
   release(found_);
   release(kept_);
   release(kept_start_);
@@ -157,7 +157,8 @@ std::vector<std::uint32_t> NeighbourList::spatial_order(const ParticleStore& p) 
 }
 
 std::size_t NeighbourList::memory_bytes() const {
-  std::size_t bytes = heap_bytes(found_) + heap_bytes(pairs_) + heap_bytes(pair_touching_) + heap_bytes(pair_histories_) + heap_bytes(ends_of_particle_start_) +
+  std::size_t bytes = heap_bytes(found_) + heap_bytes(pairs_) + heap_bytes(pair_touching_) +
+                      heap_bytes(pair_histories_) + heap_bytes(ends_of_particle_start_) +
                       heap_bytes(pair_ends_) + heap_bytes(position_at_build_m_) +
                       heap_bytes(id_at_build_) + heap_bytes(kept_start_) + heap_bytes(kept_) +
                       heap_bytes(wall_points_) + heap_bytes(all_indices_) + grid_.memory_bytes();

@@ -48,7 +48,7 @@ Range share_by_ends(const NeighbourList& list, std::size_t n, int t, int team) {
     if (u == 0) return 0;
     if (u == team) return n;
     const double target = total * u / team;
-    std::size_t lo = 0, hi = n;  // first k with ends before k + k >= target
+    std::size_t lo = 0, hi = n;  // the first k with (ends of the particles before k) + k >= target
     while (lo < hi) {
       const std::size_t mid = (lo + hi) / 2;
       if (list.ends_of(static_cast<std::uint32_t>(mid)).begin + mid < target) lo = mid + 1;
