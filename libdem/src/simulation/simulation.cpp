@@ -65,11 +65,11 @@ std::size_t heap_bytes(const std::vector<T>& v) {
 }
 
 /// Gives v room for `wanted` elements, reallocating (and emptying it) only when it has less or
-/// more than 1.5 times as much: growth by push_back doubles, and a group's contacts hold most of
+/// more than 1.25 times as much: growth by push_back doubles, and a group's contacts hold most of
 /// the memory of a dense packing (half of it was slack before).
 template <class T>
 void fit_room(std::vector<T>& v, std::size_t wanted) {
-  if (v.capacity() >= wanted && 2 * v.capacity() <= 3 * wanted) return;
+  if (v.capacity() >= wanted && 4 * v.capacity() <= 5 * wanted) return;
   std::vector<T>().swap(v);
   v.reserve(wanted);
 }
@@ -77,7 +77,7 @@ void fit_room(std::vector<T>& v, std::size_t wanted) {
 
 void Simulation::Group::restart() {
   const std::size_t last = refs.size();
-  const std::size_t wanted = last + last / 8 + 8;
+  const std::size_t wanted = last == 0 ? 0 : last + last / 16 + 8;  // no room kept for a group that stays empty
   batch.clear();
   refs.clear();
   fit_room(batch.kinematics, wanted);
