@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "scene_arguments.h"
 #include "dem/core/error.h"
 #include "dem/io/scene.h"
 #include "dem/io/study.h"
@@ -53,58 +54,46 @@ Integrator integrator(const std::string& flag, const std::string& name) {
 }  // namespace
 
 int study_command(const Arguments& args) {
-  std::string scene_path, out_dir;
-  std::vector<std::string> overrides;
+  SceneArguments scene_args;
+  std::string out_dir;
   io::StudySettings settings;
   settings.integrators = {Integrator::forward_euler, Integrator::symplectic_euler, Integrator::velocity_verlet};
   bool quiet = false;
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
-    auto value = [&](const char* flag) {
-      if (k + 1 >= args.size()) throw InputError(std::string(flag) + " needs a value");
-      return args[++k];
-    };
     if (a == "--out") {
-      out_dir = value("--out");
-    } else if (a == "--set") {
-      overrides.push_back(value("--set"));
+      out_dir = option_value(args, k);
     } else if (a == "--dt") {
       settings.time_steps_s.clear();
-      for (const std::string& v : split_list(a, value("--dt"))) settings.time_steps_s.push_back(number(a, v));
+      for (const std::string& v : split_list(a, option_value(args, k))) settings.time_steps_s.push_back(number(a, v));
     } else if (a == "--integrators") {
       settings.integrators.clear();
-      for (const std::string& v : split_list(a, value("--integrators"))) settings.integrators.push_back(integrator(a, v));
+      for (const std::string& v : split_list(a, option_value(args, k))) settings.integrators.push_back(integrator(a, v));
     } else if (a == "--reference-dt") {
-      settings.reference_time_step_s = number(a, value("--reference-dt"));
+      settings.reference_time_step_s = number(a, option_value(args, k));
     } else if (a == "--reference-integrator") {
-      settings.reference_integrator = integrator(a, value("--reference-integrator"));
+      settings.reference_integrator = integrator(a, option_value(args, k));
     } else if (a == "--window") {
-      const auto w = split_list(a, value("--window"));
+      const auto w = split_list(a, option_value(args, k));
       if (w.size() != 2) throw InputError("--window expects START,END in seconds");
       settings.window.start_s = number(a, w[0]);
       settings.window.end_s = number(a, w[1]);
     } else if (a == "--sample-every") {
-      settings.window.sample_every_steps = whole_number(a, value("--sample-every"));
+      settings.window.sample_every_steps = whole_number(a, option_value(args, k));
     } else if (a == "--ensemble") {
-      settings.ensemble_members = whole_number(a, value("--ensemble"));
+      settings.ensemble_members = whole_number(a, option_value(args, k));
     } else if (a == "--perturbation") {
-      settings.perturbation_m = number(a, value("--perturbation"));
+      settings.perturbation_m = number(a, option_value(args, k));
     } else if (a == "--tolerance") {
-      settings.tolerance = number(a, value("--tolerance"));
+      settings.tolerance = number(a, option_value(args, k));
     } else if (a == "--quiet") {
       quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      throw InputError("unknown option '" + a + "'");
-    } else if (scene_path.empty()) {
-      scene_path = a;
     } else {
-      throw InputError("more than one scene file given ('" + scene_path + "', '" + a + "')");
+      scene_args.take(args, k);
     }
   }
-  if (scene_path.empty()) throw InputError("no scene file given");
+  nlohmann::json scene = scene_args.read();
   if (out_dir.empty()) throw InputError("no output directory given (--out DIR)");
-  nlohmann::json scene = io::read_json_file(scene_path);
-  for (const std::string& o : overrides) io::apply_override(scene, o);
   if (scene.contains("stirrer") && settings.window.end_s == 0.0)
     throw InputError("a mill scene needs --window START,END (seconds)");
 
