@@ -92,7 +92,7 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   // the slip (Coulomb), so its power at v_rel is the law's power scaled by the projection of v_rel
   // on the law's velocity: the dissipation the scheme applies, to the order of the contact work.
   // (Reference mill, 10 ms, closure error in % of the stirrer work: with the law's velocities
-  // 7.3 velocity Verlet, 12.8 forward Euler; so 1.1 and 6.2; docs/outputs.md.)
+  // 7.3 velocity Verlet, 12.8 forward Euler; so 1.1 and 6.2; whole runs in docs/stirred-mill.md.)
   double contact_power = 0.0, normal_damping_power = 0.0, tangential_damping_power = 0.0, friction_power = 0.0;
   sim.for_each_contact([&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& r) {
     Vec3 dv_i = Vec3::Zero(), dw_i = Vec3::Zero(), dv_j = Vec3::Zero(), dw_j = Vec3::Zero();
