@@ -50,7 +50,6 @@ void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::uniqu
 
   carry_pair_histories(p, now_index, threads);
   build_wall_candidates(p, walls, time_s, now_index);
-  build_ends(p.size());
   position_at_build_m_ = p.position_m;
   id_at_build_ = p.id;
   layout_version_at_build_ = p.layout_version();
@@ -127,29 +126,6 @@ void NeighbourList::build_wall_candidates(const ParticleStore& p, const std::vec
   }
 }
 
-void NeighbourList::build_ends(std::size_t n) {
-  // Counting sort of the ends by particle; filled in candidate order, so each particle's ends
-  // come out in candidate order.
-  std::vector<std::uint32_t>& start = ends_of_particle_start_;
-  start.assign(n + 2, 0);
-  for (const PairCandidate& c : pairs_) {
-    ++start[c.i + 2];
-    ++start[c.j + 2];
-  }
-  for (const auto& list : wall_candidates_)
-    for (const WallCandidate& c : list) ++start[c.i + 2];
-  for (std::size_t k = 2; k < start.size(); ++k) start[k] += start[k - 1];
-  pair_ends_.resize(pairs_.size());
-  for (std::size_t u = 0; u < pairs_.size(); ++u)
-    pair_ends_[u] = {start[pairs_[u].i + 1]++, start[pairs_[u].j + 1]++};
-  wall_ends_.resize(wall_candidates_.size());
-  for (std::size_t w = 0; w < wall_candidates_.size(); ++w) {
-    wall_ends_[w].resize(wall_candidates_[w].size());
-    for (std::size_t c = 0; c < wall_candidates_[w].size(); ++c) wall_ends_[w][c] = start[wall_candidates_[w][c].i + 1]++;
-  }
-  start.pop_back();  // start[k] .. start[k + 1]: the ends of particle k
-}
-
 std::vector<std::uint32_t> NeighbourList::spatial_order(const ParticleStore& p) {
   std::vector<std::uint32_t> order;
   grid_.cell_order(p, skin_m_, order);
@@ -158,12 +134,10 @@ std::vector<std::uint32_t> NeighbourList::spatial_order(const ParticleStore& p) 
 
 std::size_t NeighbourList::memory_bytes() const {
   std::size_t bytes = heap_bytes(found_) + heap_bytes(pairs_) + heap_bytes(pair_touching_) +
-                      heap_bytes(pair_histories_) + heap_bytes(ends_of_particle_start_) +
-                      heap_bytes(pair_ends_) + heap_bytes(position_at_build_m_) +
+                      heap_bytes(pair_histories_) + heap_bytes(position_at_build_m_) +
                       heap_bytes(id_at_build_) + heap_bytes(kept_start_) + heap_bytes(kept_) +
                       heap_bytes(wall_points_) + heap_bytes(all_indices_) + grid_.memory_bytes();
   for (const auto& list : wall_candidates_) bytes += heap_bytes(list);
-  for (const auto& ends : wall_ends_) bytes += heap_bytes(ends);
   return bytes;
 }
 

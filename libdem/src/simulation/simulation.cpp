@@ -35,30 +35,6 @@ int team_size() {
 #endif
 }
 
-struct Range {
-  std::size_t begin, end;
-};
-
-/// Thread t's particles [begin, end) of the force sum: as many candidate ends (plus one per
-/// particle, its move) as the others', a particle's ends being its share of the sum's work.
-Range share_by_ends(const NeighbourList& list, std::size_t n, int t, int team) {
-  if (team == 1) return {0, n};
-  const double total = static_cast<double>(list.end_count() + n);
-  auto first_at = [&](int u) -> std::size_t {
-    if (u == 0) return 0;
-    if (u == team) return n;
-    const double target = total * u / team;
-    std::size_t lo = 0, hi = n;  // the first k with (ends of the particles before k) + k >= target
-    while (lo < hi) {
-      const std::size_t mid = (lo + hi) / 2;
-      if (list.ends_of(static_cast<std::uint32_t>(mid)).begin + mid < target) lo = mid + 1;
-      else hi = mid;
-    }
-    return lo;
-  };
-  return {first_at(t), first_at(t + 1)};
-}
-
 template <class T>
 std::size_t heap_bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
@@ -83,10 +59,9 @@ void Simulation::Group::restart() {
   fit_room(batch.kinematics, wanted);
   fit_room(batch.history, wanted);
   fit_room(refs, wanted);
-  // Results and loads are resized to the batch, not appended to: they keep their size, so that the
-  // resize does not construct them anew every step.
+  // Results are resized to the batch, not appended to: they keep their size, so that the resize
+  // does not construct them anew every step.
   fit_room(batch.result, wanted);
-  fit_room(loads, wanted);
 }
 
 Simulation::Simulation(SimulationSettings settings) : settings_(settings) {
@@ -160,7 +135,6 @@ void Simulation::rebuild_neighbours() {
     rebuilds_since_sort_ = 0;
   }
   neighbours_->rebuild(p, walls_, time_s_, threads_for_step());
-  end_loads_stale_ = true;
   ++rebuilds_since_sort_;
   rebuild_due_ = false;
 }
@@ -222,6 +196,11 @@ void Simulation::kick_drift_half() {
   const int threads = threads_for_step();
   if (threads == 1) {
     for (std::size_t k = 0; k < n; ++k) moved = move(k) || moved;
+  } else if (particle_split_.size() == static_cast<std::size_t>(threads) + 1 && particle_split_.back() == n) {
+    // The particles each thread summed the forces of at the last pass: they are in its cache.
+#pragma omp parallel num_threads(threads) reduction(|| : moved)
+    for (int share = thread_index(); share < threads; share += team_size())
+      for (std::size_t k = particle_split_[share]; k < particle_split_[share + 1]; ++k) moved = move(k) || moved;
   } else {
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(|| : moved)
     for (std::size_t k = 0; k < n; ++k) moved = move(k) || moved;
@@ -242,25 +221,54 @@ void Simulation::plan_work_items() {
       items_.push_back({static_cast<int>(w), b, std::min(lists[w].size(), b + candidates_per_item)});
 }
 
+void Simulation::plan_shares(int threads) {
+  const std::size_t n = particles_.size();
+  const int shares = force_shares();
+  // A contact costs the gather's kinematics, the law and its loads: about four candidate tests
+  // (the profile's shares). The contacts of the last pass stand in for this one's.
+  constexpr std::size_t contact_cost = 4;
+  const bool known = item_contacts_.size() == items_.size();
+  auto cost = [&](std::size_t q) { return items_[q].end - items_[q].begin + (known ? contact_cost * item_contacts_[q] : 0); };
+  auto split = [&](std::size_t first, std::size_t last, std::vector<std::size_t>& bounds) {
+    std::size_t total = 0;
+    for (std::size_t q = first; q < last; ++q) total += cost(q);
+    bounds.assign(shares + 1, last);
+    bounds[0] = first;
+    std::size_t done = 0;
+    int s = 1;
+    for (std::size_t q = first; q < last; ++q) {
+      while (s < shares && done * shares >= total * s) bounds[s++] = q;
+      done += cost(q);
+    }
+  };
+  split(0, pair_items_, item_split_);
+  split(pair_items_, items_.size(), wall_item_split_);
+  particle_split_.resize(threads + 1);
+  for (int t = 0; t <= threads; ++t) particle_split_[t] = n * t / threads;
+}
+
 void Simulation::compute_forces(ThenMove then) {
   ParticleStore& p = particles_;
-  const int threads = threads_for_step();
+  const std::size_t n = p.size();
+  const int threads = threads_for_step(), shares = force_shares();
   const std::size_t interactions = interactions_.size();
+  // The contacts of each item at the last pass, before its groups restart.
+  if (groups_.size() == items_.size() * interactions) {
+    item_contacts_.assign(items_.size(), 0);
+    for (std::size_t g = 0; g < groups_.size(); ++g) item_contacts_[g / interactions] += groups_[g].refs.size();
+  }
   plan_work_items();
+  plan_shares(threads);
   groups_.resize(items_.size() * interactions);
   for (Group& g : groups_) g.restart();
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
-  // After a rebuild every end points at the zero load; from then on the gather writes only the
-  // ends of candidates that touch or stopped touching (two thirds of the candidates of a dense
-  // packing stay apart from one step to the next).
-  if (end_loads_stale_ || end_loads_zero_ != groups_.size()) {
-    end_loads_zero_ = groups_.size();
-    end_loads_.assign(neighbours_->end_count(), {static_cast<std::uint32_t>(end_loads_zero_), 0, 0});
-    end_loads_stale_ = false;
+  shares_.resize(shares);
+  for (ForceShare& share : shares_) {
+    // Zero between steps; a reordered store keeps its size, so only growth needs new zeros.
+    share.force_N.resize(n, Vec3::Zero());
+    share.torque_N_m.resize(has_torque_ ? n : 0, Vec3::Zero());
   }
-  loads_of_group_.assign(groups_.size() + 1, nullptr);
-  loads_of_group_.back() = &zero_load_;
   thread_state_.resize(threads);
   for (ThreadState& s : thread_state_) {
     s.error = nullptr;
@@ -271,23 +279,26 @@ void Simulation::compute_forces(ThenMove then) {
   bool failed = false;
   auto pass = [&](int t, int team) {
     ThreadState& state = thread_state_[t];
-    // Items are dealt out in turn, pair chunks and wall chunks separately (their costs differ):
-    // the list is in cell order, so contiguous halves would give one thread the dense bottom of
-    // a bed and the other its sparse top (a quarter of a 2-thread step was spent waiting).
-    for (std::size_t q = t; q < pair_items_; q += team) {
-      gather_pair_contacts(q, state);
-      evaluate_item(q, state);
-    }
-    for (std::size_t q = pair_items_ + t; q < items_.size(); q += team) {
-      gather_wall_contacts(q, state);
-      evaluate_item(q, state);
+    // Each share is a contiguous run of items (the cells of one part of the bed, so a thread
+    // writes its own cache lines), of about equal cost: equal numbers of candidates would give
+    // one share the dense bottom of a bed and the other its sparse top.
+    for (int s = t; s < shares; s += team) {
+      for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) {
+        gather_pair_contacts(q, state);
+        evaluate_item(q, shares_[s], state);
+      }
+      for (std::size_t q = wall_item_split_[s]; q < wall_item_split_[s + 1]; ++q) {
+        gather_wall_contacts(q, state);
+        evaluate_item(q, shares_[s], state);
+      }
     }
 #pragma omp barrier
 #pragma omp single
     for (const ThreadState& s : thread_state_)
       failed = failed || s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
     // (the single's implied barrier publishes `failed`)
-    if (!failed) sum_forces(then, t, team, state);
+    if (!failed)
+      for (int r = t; r < threads; r += team) sum_forces(then, r, state);
   };
   // One thread: no parallel region at all (starting one costs a team allocation per step).
   if (threads == 1) {
@@ -296,6 +307,11 @@ void Simulation::compute_forces(ThenMove then) {
 #pragma omp parallel num_threads(threads)
     pass(thread_index(), team_size());
   }
+  if (failed)  // the buffers must be zero for the next step
+    for (ForceShare& share : shares_) {
+      std::fill(share.force_N.begin(), share.force_N.end(), Vec3::Zero());
+      std::fill(share.torque_N_m.begin(), share.torque_N_m.end(), Vec3::Zero());
+    }
 
   for (const ThreadState& s : thread_state_) {
     if (s.error) std::rethrow_exception(s.error);
@@ -340,33 +356,36 @@ void Simulation::gather_pair_contacts(std::size_t item, ThreadState& state) {
   const std::vector<PairCandidate>& pairs = neighbours_->pairs();
   std::vector<std::uint8_t>& touching = neighbours_->pair_touching();
   std::vector<ContactHistory>& histories = neighbours_->pair_histories();
-  const std::vector<NeighbourList::PairEnds>& ends = neighbours_->pair_ends();
-  const auto zero = static_cast<std::uint32_t>(groups_.size());
-  auto not_touching = [&](std::size_t u) {
-    end_loads_[ends[u].at_i] = {zero, 0, 0};
-    end_loads_[ends[u].at_j] = {zero, 1, 0};
-  };
-  for (std::size_t u = items_[item].begin; u < items_[item].end; ++u) {
+  // First the test of every candidate, without a branch on its outcome (a quarter of them touch,
+  // unpredictably): the touching ones are listed, and those that stopped touching are reset.
+  const WorkItem& work = items_[item];
+  std::vector<std::uint32_t>& touch = state.touching_candidates;
+  touch.resize(work.end - work.begin);
+  std::size_t count = 0;
+  for (std::size_t u = work.begin; u < work.end; ++u) {
     const PairCandidate c = pairs[u];
-    const Vec3 d = p.position_m[c.i] - p.position_m[c.j];
     const double reach = p.radius_m[c.i] + p.radius_m[c.j];
-    const double dist2 = d.squaredNorm();
-    if (dist2 >= reach * reach) {
-      if (touching[u]) {
-        touching[u] = 0;
-        histories[u] = ContactHistory{};
-        not_touching(u);
-      }
-      continue;
+    const bool now = (p.position_m[c.i] - p.position_m[c.j]).squaredNorm() < reach * reach;
+    touch[count] = static_cast<std::uint32_t>(u);
+    count += now;
+    if (touching[u] && !now) {
+      touching[u] = 0;
+      histories[u] = ContactHistory{};
     }
+  }
+  for (std::size_t m = 0; m < count; ++m) __builtin_prefetch(&histories[touch[m]], 1);
+  for (std::size_t m = 0; m < count; ++m) {
+    const std::uint32_t u = touch[m];
+    const PairCandidate c = pairs[u];
     const int g = interactions_.index(p.material[c.i], p.material[c.j]);
     if (g < 0) {
-      state.missing_pair = std::min(state.missing_pair, u);
-      not_touching(u);
+      state.missing_pair = std::min<std::size_t>(state.missing_pair, u);
       continue;
     }
     touching[u] = 1;
-    const double dist = std::sqrt(dist2);
+    const Vec3 d = p.position_m[c.i] - p.position_m[c.j];
+    const double reach = p.radius_m[c.i] + p.radius_m[c.j];
+    const double dist = d.norm();
     ContactKinematics k;
     k.normal = d * (1.0 / dist);
     k.overlap_m = reach - dist;
@@ -385,9 +404,6 @@ void Simulation::gather_pair_contacts(std::size_t item, ThreadState& state) {
     k.time_step_s = dt;
     const std::size_t gi = group_index(item, g);
     Group& group = groups_[gi];
-    const auto position = static_cast<std::uint32_t>(group.refs.size());
-    end_loads_[ends[u].at_i] = {static_cast<std::uint32_t>(gi), 0, position};
-    end_loads_[ends[u].at_j] = {static_cast<std::uint32_t>(gi), 1, position};
     group.batch.kinematics.push_back(k);
     group.batch.history.push_back(&histories[u]);
     group.refs.push_back({c.i, c.j, ContactRef::no_wall, lever_i, lever_j});
@@ -400,8 +416,6 @@ void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
   const WorkItem& work = items_[item];
   const auto w = static_cast<std::size_t>(work.wall);
   std::vector<WallCandidate>& list = neighbours_->wall_candidates()[w];
-  const std::vector<std::uint32_t>& ends = neighbours_->wall_ends()[w];
-  const EndLoad not_touching{static_cast<std::uint32_t>(groups_.size()), 0, 0};
   state.wall_indices.resize(work.end - work.begin);
   for (std::size_t k = work.begin; k < work.end; ++k) state.wall_indices[k - work.begin] = list[k].i;
   state.wall_points.resize(state.wall_indices.size());
@@ -409,7 +423,6 @@ void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
     walls_[w]->nearest_points(p.position_m, state.wall_indices, time_s_, state.wall_points);
   } catch (...) {
     if (!state.error) state.error = std::current_exception();
-    for (std::size_t k = work.begin; k < work.end; ++k) end_loads_[ends[k]] = not_touching;
     return;
   }
   const int wall_material = walls_[w]->material();
@@ -421,7 +434,6 @@ void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
       if (c.touching) {
         c.touching = false;
         c.history = ContactHistory{};
-        end_loads_[ends[k]] = not_touching;
       }
       continue;
     }
@@ -431,7 +443,6 @@ void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
         state.missing_wall = w;
         state.missing_wall_particle = c.i;
       }
-      end_loads_[ends[k]] = not_touching;
       continue;
     }
     c.touching = true;
@@ -450,17 +461,15 @@ void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
     kin.time_step_s = dt;
     const std::size_t gi = group_index(item, g);
     Group& group = groups_[gi];
-    end_loads_[ends[k]] = {static_cast<std::uint32_t>(gi), 0, static_cast<std::uint32_t>(group.refs.size())};
     group.batch.kinematics.push_back(kin);
     group.batch.history.push_back(&c.history);
     group.refs.push_back({c.i, 0, static_cast<std::uint32_t>(w), lever_i, 0.0});
   }
 }
 
-void Simulation::evaluate_item(std::size_t item, ThreadState& state) {
+void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState& state) {
   for (std::size_t g = 0; g < interactions_.size(); ++g) {
-    const std::size_t gi = group_index(item, static_cast<int>(g));
-    Group& group = groups_[gi];
+    Group& group = groups_[group_index(item, static_cast<int>(g))];
     if (group.batch.size() == 0) continue;
     try {
       interactions_.law(static_cast<int>(g)).evaluate(group.batch);
@@ -468,49 +477,46 @@ void Simulation::evaluate_item(std::size_t item, ThreadState& state) {
       if (!state.error) state.error = std::current_exception();
       group.batch.result.resize(group.batch.size());
     }
-    compute_loads(group);
-    loads_of_group_[gi] = group.loads.data();
+    add_loads(group, share);
   }
 }
 
-void Simulation::compute_loads(Group& group) const {
-  const std::size_t n = group.refs.size();
-  group.loads.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
+void Simulation::add_loads(const Group& group, ForceShare& share) const {
+  Vec3* force = share.force_N.data();
+  Vec3* torque = share.torque_N_m.data();
+  for (std::size_t k = 0; k < group.refs.size(); ++k) {
     const ContactKinematics& kin = group.batch.kinematics[k];
     const ContactResult& r = group.batch.result[k];
     const ContactRef& ref = group.refs[k];
-    ContactLoad& load = group.loads[k];
-    load.force_on_i_N = r.normal_force_N * kin.normal + r.tangential_force_N;
+    const Vec3 f = r.normal_force_N * kin.normal + r.tangential_force_N;
+    const bool pair = ref.wall == ContactRef::no_wall;
+    force[ref.i] += f;
+    if (pair) force[ref.j] -= f;
     if (!has_torque_) continue;
     // The force acts at the contact point: torque = lever x F with lever = -lever_i n on i.
     const Vec3 n_cross_ft = kin.normal.cross(r.tangential_force_N);
-    load.torque_N_m[0] = -ref.lever_i_m * n_cross_ft + r.extra_torque_on_i_N_m;
-    load.torque_N_m[1] = -ref.lever_j_m * n_cross_ft - r.extra_torque_on_i_N_m;
+    torque[ref.i] += -ref.lever_i_m * n_cross_ft + r.extra_torque_on_i_N_m;
+    if (pair) torque[ref.j] += -ref.lever_j_m * n_cross_ft - r.extra_torque_on_i_N_m;
   }
 }
 
-void Simulation::sum_forces(ThenMove then, int t, int team, ThreadState& state) {
+void Simulation::sum_forces(ThenMove then, int range, ThreadState& state) {
   ParticleStore& p = particles_;
   const NeighbourList& list = *neighbours_;
-  const std::size_t n = p.size();
   const double dt = settings_.time_step_s;
   const Vec3 gravity = settings_.gravity_m_per_s2;
   const bool torque = has_torque_;
-  const double sign[2] = {1.0, -1.0};
-  const Range range = share_by_ends(list, n, t, team);
-  for (std::size_t k = range.begin; k < range.end; ++k) {
+  for (std::size_t k = particle_split_[range]; k < particle_split_[range + 1]; ++k) {
     const bool integrated = p.motion[k] == Motion::integrated;
     Vec3 force = (has_gravity_ && integrated) ? Vec3(p.mass_kg[k] * gravity) : Vec3::Zero();
     Vec3 moment = Vec3::Zero();
-    // This particle's contacts in the list's order, whichever thread evaluated them; no branch
-    // on whether a candidate touches or which partner k is (neither is predictable).
-    const NeighbourList::EndRange ends = list.ends_of(static_cast<std::uint32_t>(k));
-    for (std::uint32_t e = ends.begin; e < ends.end; ++e) {
-      const EndLoad s = end_loads_[e];
-      const ContactLoad& load = loads_of_group_[s.group][s.position];
-      force += sign[s.role] * load.force_on_i_N;
-      if (torque) moment += load.torque_N_m[s.role];
+    // In share order, whichever thread filled a share; each buffer is left at zero.
+    for (ForceShare& share : shares_) {
+      force += share.force_N[k];
+      share.force_N[k].setZero();
+      if (!torque) continue;
+      moment += share.torque_N_m[k];
+      share.torque_N_m[k].setZero();
     }
     p.force_N[k] = force;
     p.torque_N_m[k] = moment;
@@ -558,11 +564,11 @@ double Simulation::gravitational_energy_J() const {
 
 std::size_t Simulation::memory_bytes() const {
   std::size_t bytes = particles_.memory_bytes() + (neighbours_ ? neighbours_->memory_bytes() : 0) + heap_bytes(groups_) +
-                      heap_bytes(end_loads_) + heap_bytes(prescribed_);
+                      heap_bytes(shares_) + heap_bytes(prescribed_);
+  for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_)
-    bytes += heap_bytes(g.batch.kinematics) + heap_bytes(g.batch.history) + heap_bytes(g.batch.result) + heap_bytes(g.refs) +
-             heap_bytes(g.loads);
-  for (const ThreadState& s : thread_state_) bytes += heap_bytes(s.wall_indices) + heap_bytes(s.wall_points);
+    bytes += heap_bytes(g.batch.kinematics) + heap_bytes(g.batch.history) + heap_bytes(g.batch.result) + heap_bytes(g.refs);
+  for (const ThreadState& s : thread_state_) bytes += heap_bytes(s.touching_candidates) + heap_bytes(s.wall_indices) + heap_bytes(s.wall_points);
   return bytes;
 }
 

@@ -10,11 +10,11 @@ namespace dem::tangential_spring {
 /// Step 1: project the accumulated displacement onto the current tangent plane, keeping its length,
 /// so the spring follows the rotating contact frame.
 inline void rotate_into_tangent_plane(Vec3& displacement_m, const Vec3& normal) {
-  const double length = displacement_m.norm();
-  if (length == 0.0) return;
+  const double length2 = displacement_m.squaredNorm();
   displacement_m -= normal * normal.dot(displacement_m);
-  const double projected = displacement_m.norm();
-  if (projected > 0.0) displacement_m *= length / projected;
+  const double projected2 = displacement_m.squaredNorm();
+  // One square root and one division (this runs for every contact, every step).
+  if (projected2 > 0.0) displacement_m *= std::sqrt(length2 / projected2);
 }
 
 /// Step 2: integrate the tangential relative velocity over the step.
@@ -27,10 +27,11 @@ inline void integrate(Vec3& displacement_m, const Vec3& tangential_velocity_m_pe
 /// Returns true when the contact slides.
 inline bool cap_at_coulomb_limit(Vec3& force_N, Vec3& displacement_m, double stiffness_N_per_m,
                                  double limit_N) {
-  const double magnitude = force_N.norm();
-  if (magnitude <= limit_N) return false;
-  force_N *= limit_N / magnitude;
-  if (stiffness_N_per_m > 0.0) displacement_m = -force_N / stiffness_N_per_m;
+  // Squared magnitudes: a contact that sticks needs no square root.
+  const double magnitude2 = force_N.squaredNorm();
+  if (magnitude2 <= limit_N * limit_N) return false;
+  force_N *= limit_N / std::sqrt(magnitude2);
+  if (stiffness_N_per_m > 0.0) displacement_m = force_N * (-1.0 / stiffness_N_per_m);
   return true;
 }
 

@@ -2,12 +2,6 @@
 // Verlet list with a skin: candidate particle pairs and particle-wall pairs, each with its
 // contact history. Rebuilt when the largest displacement since the last build exceeds half the
 // skin; histories of touching contacts survive a rebuild, matched by the partners' stable ids.
-//
-// Every candidate has an end at each of its particles (two for a pair, one for a wall
-// candidate). The ends of particle k are contiguous, ends_of(k), in candidate order (its pairs,
-// then its wall candidates): a force pass writes what each contact does into its ends, and each
-// particle then sums its own ends, in an order that does not depend on how the work was split
-// between threads, reading memory in sequence.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -34,15 +28,6 @@ struct WallCandidate {
 
 class NeighbourList {
  public:
-  /// The ends of a pair candidate: at its i and at its j.
-  struct PairEnds {
-    std::uint32_t at_i, at_j;
-  };
-  /// A range of ends.
-  struct EndRange {
-    std::uint32_t begin, end;
-  };
-
   /// Throws InputError when the skin is not > 0.
   explicit NeighbourList(double skin_m);
 
@@ -75,14 +60,6 @@ class NeighbourList {
   const std::vector<std::vector<WallCandidate>>& wall_candidates() const { return wall_candidates_; }
   std::size_t rebuild_count() const { return rebuild_count_; }
 
-  /// Number of ends: two per pair candidate, one per wall candidate.
-  std::size_t end_count() const { return ends_of_particle_start_.empty() ? 0 : ends_of_particle_start_.back(); }
-  /// The ends of particle k.
-  EndRange ends_of(std::uint32_t k) const { return {ends_of_particle_start_[k], ends_of_particle_start_[k + 1]}; }
-  /// pair_ends()[u]: the ends of pairs()[u].
-  const std::vector<PairEnds>& pair_ends() const { return pair_ends_; }
-  /// wall_ends()[w][c]: the end of wall_candidates()[w][c].
-  const std::vector<std::vector<std::uint32_t>>& wall_ends() const { return wall_ends_; }
   /// Cell order of the particles: the permutation for ParticleStore::reorder that puts particles
   /// of one grid cell next to each other (cache locality of the force loops).
   std::vector<std::uint32_t> spatial_order(const ParticleStore& particles);
@@ -94,7 +71,6 @@ class NeighbourList {
   void carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index, int threads);
   void build_wall_candidates(const ParticleStore& p, const std::vector<std::unique_ptr<Wall>>& walls, double time_s,
                              const std::vector<std::uint32_t>& now_index);
-  void build_ends(std::size_t particles);
 
   double skin_m_;
   CellGrid grid_;
@@ -103,9 +79,6 @@ class NeighbourList {
   std::vector<std::uint8_t> pair_touching_;
   std::vector<ContactHistory> pair_histories_;
   std::vector<std::vector<WallCandidate>> wall_candidates_;
-  std::vector<std::uint32_t> ends_of_particle_start_;  ///< particles + 1 entries
-  std::vector<PairEnds> pair_ends_;
-  std::vector<std::vector<std::uint32_t>> wall_ends_;
   std::vector<Vec3> position_at_build_m_;
   std::vector<ParticleId> id_at_build_;  ///< who was at each dense index at the last build
   std::uint64_t layout_version_at_build_ = ~std::uint64_t{0};

@@ -10,6 +10,7 @@
 // gives bitwise the same results with any number of threads (tests/unit/threads_determinism_test).
 // At a neighbour rebuild the simulation may reorder the particle store into cell order (spatial
 // sort, SimulationSettings::spatial_sort_*): hold stable ids, not dense indices, across steps.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -101,28 +102,20 @@ class Simulation {
   std::size_t memory_bytes() const;
 
  private:
-  /// What a contact does to its two bodies: the force on i (j gets -force) and the torques on
-  /// i and j.
-  struct ContactLoad {
-    Vec3 force_on_i_N = Vec3::Zero();
-    Vec3 torque_N_m[2] = {Vec3::Zero(), Vec3::Zero()};
-  };
   /// The touching contacts of one work item (a chunk of candidates) and one interaction; in
   /// groups_ by item, then interaction, whatever the number of threads.
   struct Group {
     ContactBatch batch;
     std::vector<ContactRef> refs;
-    std::vector<ContactLoad> loads;
     /// Empties the group for a new step, its capacity fitted to the contacts of the last one.
     void restart();
   };
-  /// What a candidate's end (NeighbourList::ends_of) gets this step: the load
-  /// loads_of_group_[group][position], as partner i or j (role). An end whose candidate does not
-  /// touch points at a zero load (group groups_.size()), so that the force sum adds it without a
-  /// branch.
-  struct EndLoad {
-    std::uint32_t group : 31, role : 1;
-    std::uint32_t position;
+  /// The forces and torques that one share of the work items puts on the particles. The items
+  /// are split into force_shares() runs, whatever the number of threads, each with its own
+  /// buffer, and a particle's force is the sum of the shares in share order: the same
+  /// additions in the same order with 1 or 2 threads. Zero between steps.
+  struct ForceShare {
+    std::vector<Vec3> force_N, torque_N_m;
   };
   /// What follows the force sum for each integrated particle.
   enum class ThenMove { nothing, half_kick, kick_drift, drift_kick };
@@ -134,6 +127,7 @@ class Simulation {
     std::size_t missing_pair = ~std::size_t{0};  ///< a touching pair without an interaction
     std::size_t missing_wall = 0, missing_wall_particle = ~std::size_t{0};
     bool moved_too_far = false;
+    std::vector<std::uint32_t> touching_candidates;  ///< scratch of gather_pair_contacts
     std::vector<std::uint32_t> wall_indices;
     std::vector<WallPoint> wall_points;
   };
@@ -151,11 +145,19 @@ class Simulation {
     std::size_t begin, end;
   };
   void plan_work_items();
+  /// Splits the items into force_shares() contiguous runs of about equal estimated cost
+  /// (candidates, and the contacts each item had at the last step), and the particles into
+  /// equal runs, one per thread, for the force sum and the move.
+  void plan_shares(int threads);
   void gather_pair_contacts(std::size_t item, ThreadState& state);
   void gather_wall_contacts(std::size_t item, ThreadState& state);
-  void evaluate_item(std::size_t item, ThreadState& state);
-  void compute_loads(Group& group) const;
-  void sum_forces(ThenMove then, int thread, int team, ThreadState& state);
+  void evaluate_item(std::size_t item, ForceShare& share, ThreadState& state);
+  /// Adds the forces and torques of a group's evaluated contacts to a share's buffer.
+  void add_loads(const Group& group, ForceShare& share) const;
+  /// Sums the shares of the particles of one thread's range, then moves them.
+  void sum_forces(ThenMove then, int range, ThreadState& state);
+  /// Runs of items, each with its buffer: at least two, so that one thread and two add the same way.
+  int force_shares() const { return std::max(2, thread_count()); }
   std::size_t group_index(std::size_t item, int interaction) const { return item * interactions_.size() + interaction; }
 
   SimulationSettings settings_;
@@ -165,11 +167,7 @@ class Simulation {
   std::vector<std::unique_ptr<PrescribedMotion>> motions_;
   std::unique_ptr<NeighbourList> neighbours_;
   std::vector<Group> groups_;
-  std::vector<EndLoad> end_loads_;
-  bool end_loads_stale_ = true;      ///< the list was rebuilt since end_loads_ was last reset
-  std::size_t end_loads_zero_ = 0;   ///< the zero load's group index at that reset
-  std::vector<const ContactLoad*> loads_of_group_;  ///< groups_.size() + 1 entries; the last is zero_load_
-  ContactLoad zero_load_;
+  std::vector<ForceShare> shares_;
   std::vector<ThreadState> thread_state_;
   std::vector<std::uint32_t> prescribed_;    ///< dense indices of the prescribed particles
   std::uint64_t prescribed_layout_ = ~std::uint64_t{0};
@@ -180,6 +178,10 @@ class Simulation {
   std::size_t rebuilds_since_sort_ = 0;
   std::vector<WorkItem> items_;
   std::size_t pair_items_ = 0;  ///< items_[0, pair_items_) are pair chunks, the rest wall chunks
+  std::vector<std::size_t> item_contacts_;   ///< touching contacts of each item at the last force pass
+  std::vector<std::size_t> item_split_;      ///< share s has items_[item_split_[s], item_split_[s + 1]) ...
+  std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of the same range here
+  std::vector<std::size_t> particle_split_;   ///< thread t sums and moves particles [particle_split_[t], [t + 1])
   bool started_ = false;
   bool has_gravity_ = false;
   bool has_torque_ = true;
