@@ -1,10 +1,13 @@
 // Threads change nothing: a small mill-like scene (a pot, a turning blade of prescribed balls,
 // frictional Hertz contacts, gravity, spatial sorting switched on) run for a few hundred steps
-// with 1 and with 2 threads gives bitwise the same state, forces and contact totals. Each
-// particle sums its contacts in the neighbour list's order and every split of the work is fixed,
-// so no tolerance is needed; a difference in the last bit would grow and show here.
+// with 1 and with 2 threads gives bitwise the same state, forces and contact totals. The work
+// items form two shares, each adding its contacts into its own buffer in item order, and each
+// particle adds the shares in order, whichever thread ran them, so no tolerance is needed; a
+// difference in the last bit would grow and show here. With 3 threads there are 3 shares: the
+// same forces added in another order, equal to round-off.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -96,6 +99,26 @@ TEST_CASE("Threads: 1 and 2 threads give bitwise the same run", "[simulation][th
       differing += one.x[k] != two.x[k] || one.v[k] != two.v[k] || one.w[k] != two.w[k] || one.f[k] != two.f[k];
     CHECK(differing == 0);
   }
+}
+
+TEST_CASE("Threads: 3 threads (3 shares, on a team of 2) add the same forces in another order", "[simulation][threads]") {
+  const Outcome one = run(1, Integrator::velocity_verlet, 1), three = run(3, Integrator::velocity_verlet, 1);
+  REQUIRE(one.totals.pair_contacts > 500);
+  CHECK(three.totals.pair_contacts == one.totals.pair_contacts);
+  double largest_N = 0.0, worst_N = 0.0;
+  for (std::size_t k = 0; k < one.f.size(); ++k) {
+    largest_N = std::max(largest_N, one.f[k].norm());
+    worst_N = std::max(worst_N, (three.f[k] - one.f[k]).norm());
+  }
+  REQUIRE(largest_N > 0.1);
+  INFO("largest force " << largest_N << " N, worst difference " << worst_N << " N");
+  // Round-off of sums of about ten terms: a lost or doubled contact would be ~1e-3 of largest_N.
+  CHECK(worst_N <= 1e-13 * largest_N);
+  // After 300 steps the trajectories still agree to far below a ball's size.
+  const Outcome one_run = run(1, Integrator::velocity_verlet, 300), three_run = run(3, Integrator::velocity_verlet, 300);
+  double worst_m = 0.0;
+  for (std::size_t k = 0; k < one_run.x.size(); ++k) worst_m = std::max(worst_m, (three_run.x[k] - one_run.x[k]).norm());
+  CHECK(worst_m < 1e-9);
 }
 
 TEST_CASE("Threads: a thread count below zero is refused", "[simulation][threads]") {

@@ -400,7 +400,7 @@ void Simulation::gather_pair_contacts(std::size_t item, ThreadState& state) {
     k.tangential_velocity_m_per_s = v_rel - v_n * k.normal;
     k.relative_angular_velocity_rad_per_s = p.angular_velocity_rad_per_s[c.i] - p.angular_velocity_rad_per_s[c.j];
     k.effective_radius_m = p.radius_m[c.i] * p.radius_m[c.j] / reach;
-    k.effective_mass_kg = 1.0 / (p.inverse_mass_per_kg(c.i) + p.inverse_mass_per_kg(c.j));
+    k.effective_mass_kg = p.effective_mass_kg(c.i, c.j);
     k.time_step_s = dt;
     const std::size_t gi = group_index(item, g);
     Group& group = groups_[gi];

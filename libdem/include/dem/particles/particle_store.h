@@ -45,6 +45,13 @@ class ParticleStore {
   std::size_t integrated_count() const;
   /// 1/m of an integrated particle, 0 of a prescribed one (it moves as if of infinite mass).
   double inverse_mass_per_kg(std::size_t k) const { return motion[k] == Motion::integrated ? 1.0 / mass_kg[k] : 0.0; }
+  /// m* = 1 / (1/m_i + 1/m_j), a prescribed body counting as infinitely heavy; one division
+  /// when both are integrated (every contact of every step asks).
+  double effective_mass_kg(std::size_t i, std::size_t j) const {
+    const bool free_i = motion[i] == Motion::integrated, free_j = motion[j] == Motion::integrated;
+    if (free_i && free_j) return mass_kg[i] * mass_kg[j] / (mass_kg[i] + mass_kg[j]);
+    return 1.0 / (inverse_mass_per_kg(i) + inverse_mass_per_kg(j));
+  }
   /// Heap bytes held by the store (its arrays and the id-to-index map).
   std::size_t memory_bytes() const;
   /// Changes whenever a particle is added or the store is reordered, so that a user of dense

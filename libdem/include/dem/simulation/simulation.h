@@ -1,15 +1,18 @@
 #pragma once
 // Wires particles, interactions, walls, prescribed motions and the neighbour list into one time
-// step. Per step: one pass over the candidate pairs and wall candidates builds a batch of
-// touching contacts per interaction and thread, each law evaluates its batches (one virtual call
-// per batch), and every particle then sums the forces of its own contacts, in the neighbour
-// list's order, fused with the integrator's update. Only what the scene has is run: no wall, no
-// torque (frictionless laws), no prescribed-motion or no gravity code runs in a scene without them.
+// step. Per step: the candidate pairs and wall candidates, in work items of 1,024, build a batch
+// of touching contacts per item and interaction, each law evaluates its batches (one virtual call
+// per batch) and the item adds the contacts' forces and torques into its share's buffer; every
+// particle then sums the shares, fused with the integrator's update. Only what the scene has is
+// run: no wall, no torque (frictionless laws), no prescribed-motion or no gravity code runs in a
+// scene without them.
 //
-// Threads (OpenMP): every loop is split statically and no sum depends on the split, so a run
-// gives bitwise the same results with any number of threads (tests/unit/threads_determinism_test).
-// At a neighbour rebuild the simulation may reorder the particle store into cell order (spatial
-// sort, SimulationSettings::spatial_sort_*): hold stable ids, not dense indices, across steps.
+// Threads (OpenMP): the items form max(2, threads) shares of contiguous items, each with its own
+// force buffer, summed in share order; so a run gives bitwise the same results with 1 and 2
+// threads (tests/unit/threads_determinism_test), and with T > 2 threads it sums T shares (the
+// same forces, added in another order). At a neighbour rebuild the simulation may reorder the
+// particle store into cell order (spatial sort, SimulationSettings::spatial_sort_*): hold stable
+// ids, not dense indices, across steps.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
