@@ -82,6 +82,7 @@ def scene_for_total(total):
     for _ in range(5):
         scene, blade_balls = scaled_scene(media)
         media = total - blade_balls
+    media = scene["generators"][0]["count"]  # the count the scene was built with
     return scene, media, (media / REFERENCE_MEDIA) ** (1.0 / 3.0)
 
 
@@ -134,6 +135,7 @@ def settle(tool, total, states, work, args):
             previous.unlink()
         previous, done = out_state, end
     rows = sum(1 for _ in previous.open()) - 1
+    media = scene["generators"][0]["count"]
     if rows != media:
         sys.exit(f"{previous}: {rows} media rows, the scene has {media}")
     info = {"balls": total, "media": media, "scale": s, "rpm": scene["stirrer"]["rpm"],
@@ -143,6 +145,35 @@ def settle(tool, total, states, work, args):
             "tool": str(tool), "written": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime())}
     (states / f"mill_{total}.settle.json").write_text(json.dumps(info, indent=1) + "\n")
     os.replace(previous, state)
+
+
+def plot(results, png, fair):
+    """The PNG: cost per particle-step per core and pair contacts per ball against the balls."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    for threads in sorted({r["threads"] for r in results}):
+        rows = [r for r in results if r["threads"] == threads]
+        ax.plot([r["particles"] for r in rows], [r["ns_per_particle_step_per_core"] for r in rows], "o-",
+                label=f"{threads} thread{'s' if threads > 1 else ''}")
+    rows = [r for r in results if r["threads"] == min(r["threads"] for r in results)]
+    bx.plot([r["particles"] for r in rows], [r["pair_contacts_per_ball"] for r in rows], "s-", color="gray")
+    ax.set_xscale("log")
+    ax.set_ylim(bottom=0)
+    bx.set_ylim(bottom=0)
+    bx.set_xlabel("balls")
+    ax.set_ylabel("ns per particle-step per core")
+    bx.set_ylabel("pair contacts per ball\n(timed steps)")
+    what = "each size from its settled state" if fair else "3 ms after the lattice"
+    ax.set_title(f"libdem, reference mill scaled (same fill fraction, tip speed),\n{what}", fontsize=10)
+    for a in (ax, bx):
+        a.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
 
 
 def main():
@@ -223,31 +254,7 @@ def main():
     if args.json:
         args.json.write_text(json.dumps(results, indent=2) + "\n")
     if args.png:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, (ax, bx) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
-        for threads in sorted({r["threads"] for r in results}):
-            rows = [r for r in results if r["threads"] == threads]
-            ax.plot([r["particles"] for r in rows], [r["ns_per_particle_step_per_core"] for r in rows], "o-",
-                    label=f"{threads} thread{'s' if threads > 1 else ''}")
-        rows = [r for r in results if r["threads"] == min(r["threads"] for r in results)]
-        bx.plot([r["particles"] for r in rows], [r["pair_contacts_per_ball"] for r in rows], "s-", color="gray")
-        ax.set_xscale("log")
-        ax.set_ylim(bottom=0)
-        bx.set_ylim(bottom=0)
-        bx.set_xlabel("balls")
-        ax.set_ylabel("ns per particle-step per core")
-        bx.set_ylabel("pair contacts per ball\n(timed steps)")
-        what = "each size from its settled state" if fair else "3 ms after the lattice"
-        ax.set_title(f"libdem, reference mill scaled (same fill fraction, tip speed),\n{what}", fontsize=10)
-        for a in (ax, bx):
-            a.grid(True, which="both", alpha=0.3)
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(args.png, dpi=120)
+        plot(results, args.png, fair)
 
 
 if __name__ == "__main__":
