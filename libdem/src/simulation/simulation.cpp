@@ -196,11 +196,6 @@ void Simulation::kick_drift_half() {
   const int threads = threads_for_step();
   if (threads == 1) {
     for (std::size_t k = 0; k < n; ++k) moved = move(k) || moved;
-  } else if (particle_split_.size() == static_cast<std::size_t>(threads) + 1 && particle_split_.back() == n) {
-    // The particles each thread summed the forces of at the last pass: they are in its cache.
-#pragma omp parallel num_threads(threads) reduction(|| : moved)
-    for (int share = thread_index(); share < threads; share += team_size())
-      for (std::size_t k = particle_split_[share]; k < particle_split_[share + 1]; ++k) moved = move(k) || moved;
   } else {
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(|| : moved)
     for (std::size_t k = 0; k < n; ++k) moved = move(k) || moved;
@@ -243,6 +238,7 @@ void Simulation::plan_shares(int threads) {
   };
   split(0, pair_items_, item_split_);
   split(pair_items_, items_.size(), wall_item_split_);
+  // Equal runs, as the static loop of the kick and drift: a thread sums the particles it moved.
   particle_split_.resize(threads + 1);
   for (int t = 0; t <= threads; ++t) particle_split_[t] = n * t / threads;
 }
