@@ -216,8 +216,7 @@ void Simulation::plan_work_items() {
       items_.push_back({static_cast<int>(w), b, std::min(lists[w].size(), b + candidates_per_item)});
 }
 
-void Simulation::plan_shares(int threads) {
-  const std::size_t n = particles_.size();
+void Simulation::plan_shares() {
   const int shares = force_shares();
   // A contact costs the gather's kinematics, the law and its loads: about four candidate tests
   // (the profile's shares). The contacts of the last pass stand in for this one's.
@@ -238,9 +237,6 @@ void Simulation::plan_shares(int threads) {
   };
   split(0, pair_items_, item_split_);
   split(pair_items_, items_.size(), wall_item_split_);
-  // Equal runs, as the static loop of the kick and drift: a thread sums the particles it moved.
-  particle_split_.resize(threads + 1);
-  for (int t = 0; t <= threads; ++t) particle_split_[t] = n * t / threads;
 }
 
 void Simulation::compute_forces(ThenMove then) {
@@ -254,7 +250,7 @@ void Simulation::compute_forces(ThenMove then) {
     for (std::size_t g = 0; g < groups_.size(); ++g) item_contacts_[g / interactions] += groups_[g].refs.size();
   }
   plan_work_items();
-  plan_shares(threads);
+  plan_shares();
   groups_.resize(items_.size() * interactions);
   for (Group& g : groups_) g.restart();
   has_torque_ = false;
@@ -294,7 +290,7 @@ void Simulation::compute_forces(ThenMove then) {
       failed = failed || s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
     // (the single's implied barrier publishes `failed`)
     if (!failed)
-      for (int r = t; r < threads; r += team) sum_forces(then, r, state);
+      for (int r = t; r < threads; r += team) sum_forces(then, r, threads, state);
   };
   // One thread: no parallel region at all (starting one costs a team allocation per step).
   if (threads == 1) {
@@ -496,13 +492,15 @@ void Simulation::add_loads(const Group& group, ForceShare& share) const {
   }
 }
 
-void Simulation::sum_forces(ThenMove then, int range, ThreadState& state) {
+void Simulation::sum_forces(ThenMove then, int range, int ranges, ThreadState& state) {
   ParticleStore& p = particles_;
   const NeighbourList& list = *neighbours_;
   const double dt = settings_.time_step_s;
   const Vec3 gravity = settings_.gravity_m_per_s2;
   const bool torque = has_torque_;
-  for (std::size_t k = particle_split_[range]; k < particle_split_[range + 1]; ++k) {
+  // Equal runs, as the static loop of the kick and drift: a thread sums the particles it moved.
+  const std::size_t n = p.size();
+  for (std::size_t k = n * range / ranges; k < n * (range + 1) / ranges; ++k) {
     const bool integrated = p.motion[k] == Motion::integrated;
     Vec3 force = (has_gravity_ && integrated) ? Vec3(p.mass_kg[k] * gravity) : Vec3::Zero();
     Vec3 moment = Vec3::Zero();

@@ -114,9 +114,9 @@ class Simulation {
     void restart();
   };
   /// The forces and torques that one share of the work items puts on the particles. The items
-  /// are split into force_shares() runs, whatever the number of threads, each with its own
-  /// buffer, and a particle's force is the sum of the shares in share order: the same
-  /// additions in the same order with 1 or 2 threads. Zero between steps.
+  /// are split into force_shares() runs (two for one thread or two), each with its own buffer,
+  /// and a particle's force is the sum of the shares in share order: the same additions in the
+  /// same order with 1 or 2 threads. Zero between steps.
   struct ForceShare {
     std::vector<Vec3> force_N, torque_N_m;
   };
@@ -149,16 +149,15 @@ class Simulation {
   };
   void plan_work_items();
   /// Splits the items into force_shares() contiguous runs of about equal estimated cost
-  /// (candidates, and the contacts each item had at the last step), and the particles into
-  /// equal runs, one per thread, for the force sum and the move.
-  void plan_shares(int threads);
+  /// (candidates, and the contacts each item had at the last step).
+  void plan_shares();
   void gather_pair_contacts(std::size_t item, ThreadState& state);
   void gather_wall_contacts(std::size_t item, ThreadState& state);
   void evaluate_item(std::size_t item, ForceShare& share, ThreadState& state);
   /// Adds the forces and torques of a group's evaluated contacts to a share's buffer.
   void add_loads(const Group& group, ForceShare& share) const;
-  /// Sums the shares of the particles of one thread's range, then moves them.
-  void sum_forces(ThenMove then, int range, ThreadState& state);
+  /// Sums the shares of the particles of range `range` of `ranges` equal ones, then moves them.
+  void sum_forces(ThenMove then, int range, int ranges, ThreadState& state);
   /// Runs of items, each with its buffer: at least two, so that one thread and two add the same way.
   int force_shares() const { return std::max(2, thread_count()); }
   std::size_t group_index(std::size_t item, int interaction) const { return item * interactions_.size() + interaction; }
@@ -184,7 +183,6 @@ class Simulation {
   std::vector<std::size_t> item_contacts_;   ///< touching contacts of each item at the last force pass
   std::vector<std::size_t> item_split_;      ///< share s has items_[item_split_[s], item_split_[s + 1]) ...
   std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of the same range here
-  std::vector<std::size_t> particle_split_;   ///< thread t sums and moves particles [particle_split_[t], [t + 1])
   bool started_ = false;
   bool has_gravity_ = false;
   bool has_torque_ = true;
