@@ -107,6 +107,7 @@ void Simulation::start() {
     skin = r_max > 0.0 ? 0.4 * r_max : 1e-3;
   }
   neighbours_ = std::make_unique<NeighbourList>(skin);
+  pair_item_reach_rebuild_ = ~std::size_t{0};  // a new list counts its rebuilds from zero
   rebuilds_since_sort_ = 0;
   apply_motions();
   rebuild_neighbours();
@@ -203,94 +204,160 @@ void Simulation::kick_drift_half() {
   rebuild_due_ = rebuild_due_ || moved;
 }
 
-void Simulation::plan_work_items() {
-  // Fixed-size chunks of the candidate lists: small enough that the contacts a chunk gathers are
-  // still in cache when its law runs, and independent of the number of threads.
-  items_.clear();
-  for (std::size_t b = 0; b < neighbours_->pairs().size(); b += candidates_per_item)
-    items_.push_back({-1, b, std::min(neighbours_->pairs().size(), b + candidates_per_item)});
-  pair_items_ = items_.size();
-  const auto& lists = neighbours_->wall_candidates();
-  for (std::size_t w = 0; w < lists.size(); ++w)
-    for (std::size_t b = 0; b < lists[w].size(); b += candidates_per_item)
-      items_.push_back({static_cast<int>(w), b, std::min(lists[w].size(), b + candidates_per_item)});
+void Simulation::refresh_pair_item_reach() {
+  if (pair_item_reach_rebuild_ == neighbours_->rebuild_count()) return;
+  const std::vector<PairCandidate>& pairs = neighbours_->pairs();
+  pair_item_reach_.assign(pair_items_, IndexRange{~std::uint32_t{0}, 0});
+  for (std::size_t q = 0; q < pair_items_; ++q)
+    for (std::size_t u = items_[q].begin; u < items_[q].end; ++u) {
+      // A candidate is stored with i < j.
+      pair_item_reach_[q].first = std::min(pair_item_reach_[q].first, pairs[u].i);
+      pair_item_reach_[q].last = std::max(pair_item_reach_[q].last, pairs[u].j);
+    }
+  pair_item_reach_rebuild_ = neighbours_->rebuild_count();
 }
 
-void Simulation::plan_shares() {
-  const int shares = force_shares();
-  // A contact costs the gather's kinematics, the law and its loads: about four candidate tests
-  // (the profile's shares). The contacts of the last pass stand in for this one's.
-  constexpr std::size_t contact_cost = 4;
-  const bool known = item_contacts_.size() == items_.size();
-  auto cost = [&](std::size_t q) { return items_[q].end - items_[q].begin + (known ? contact_cost * item_contacts_[q] : 0); };
-  auto split = [&](std::size_t first, std::size_t last, std::vector<std::size_t>& bounds) {
-    std::size_t total = 0;
-    for (std::size_t q = first; q < last; ++q) total += cost(q);
-    bounds.assign(shares + 1, last);
-    bounds[0] = first;
-    std::size_t done = 0;
-    int s = 1;
-    for (std::size_t q = first; q < last; ++q) {
-      while (s < shares && done * shares >= total * s) bounds[s++] = q;
-      done += cost(q);
+void Simulation::plan_work() {
+  // Fixed-size chunks of the candidate lists: small enough that the contacts a chunk gathers are
+  // still in cache when its law runs, and independent of the number of threads.
+  const std::vector<PairCandidate>& pairs = neighbours_->pairs();
+  const std::size_t n = particles_.size();
+  items_.clear();
+  for (std::size_t b = 0; b < pairs.size(); b += candidates_per_item)
+    items_.push_back({-1, b, std::min(pairs.size(), b + candidates_per_item)});
+  pair_items_ = items_.size();
+  refresh_pair_item_reach();
+
+  // Estimated cost per pair item, in candidate tests. From the profile of the reference case: a
+  // contact (kinematics, law, loads) costs about 12 tests, a wall candidate (nearest point) 5,
+  // the sum and move of a particle 2. The contacts of the last pass stand in for this one's.
+  constexpr std::size_t contact_cost = 12, wall_candidate_cost = 5, particle_cost = 2;
+  std::vector<std::size_t>& cost = item_cost_;
+  cost.resize(pair_items_);
+  const bool known = item_contacts_.size() == pair_items_;
+  // An item's region starts at its first particle (the list is in cell order, so it grows along
+  // the items; kept non-decreasing where a move since the last sort breaks that).
+  std::vector<std::uint32_t>& start = item_first_particle_;
+  start.resize(pair_items_);
+  for (std::size_t q = 0; q < pair_items_; ++q) {
+    cost[q] = items_[q].end - items_[q].begin + (known ? contact_cost * item_contacts_[q] : 0);
+    start[q] = std::max(pairs[items_[q].begin].i, q == 0 ? 0u : start[q - 1]);
+  }
+  for (std::size_t q = 0; q < pair_items_; ++q)
+    cost[q] += particle_cost * ((q + 1 < pair_items_ ? start[q + 1] : n) - start[q]);
+  // Wall candidates (each list in index order) count with the item whose region holds them.
+  for (const std::vector<WallCandidate>& list : neighbours_->wall_candidates()) {
+    std::size_t q = 0;
+    for (const WallCandidate& c : list) {
+      while (q + 1 < pair_items_ && start[q + 1] <= c.i) ++q;
+      if (pair_items_ > 0) cost[q] += wall_candidate_cost + (c.touching ? contact_cost : 0);
     }
-  };
-  split(0, pair_items_, item_split_);
-  split(pair_items_, items_.size(), wall_item_split_);
+  }
+  const int shares = force_shares();
+  std::size_t total = 0;
+  for (std::size_t q = 0; q < pair_items_; ++q) total += cost[q];
+  item_split_.assign(shares + 1, pair_items_);
+  item_split_[0] = 0;
+  std::size_t done = 0;
+  int s = 1;
+  for (std::size_t q = 0; q < pair_items_; ++q) {
+    while (s < shares && done * shares >= total * s) item_split_[s++] = q;
+    done += cost[q];
+  }
+  region_start_.assign(shares + 1, n);
+  region_start_[0] = 0;
+  for (int r = 1; r < shares; ++r)
+    if (item_split_[r] < pair_items_) region_start_[r] = start[item_split_[r]];
+
+  // The wall items of each share: the candidates of its region, wall by wall.
+  const auto& lists = neighbours_->wall_candidates();
+  wall_item_split_.assign(shares + 1, 0);
+  for (int r = 0; r < shares; ++r) {
+    wall_item_split_[r] = items_.size();
+    for (std::size_t w = 0; w < lists.size(); ++w) {
+      auto at = [&](std::size_t k) {
+        return std::partition_point(lists[w].begin(), lists[w].end(), [k](const WallCandidate& c) { return c.i < k; }) -
+               lists[w].begin();
+      };
+      const std::size_t first = at(region_start_[r]), last = at(region_start_[r + 1]);
+      for (std::size_t b = first; b < last; b += candidates_per_item)
+        items_.push_back({static_cast<int>(w), b, std::min(last, b + candidates_per_item)});
+    }
+  }
+  wall_item_split_[shares] = items_.size();
+}
+
+void Simulation::fit_share_buffers() {
+  const int shares = force_shares();
+  const auto& lists = neighbours_->wall_candidates();
+  shares_.resize(shares);
+  for (int r = 0; r < shares; ++r) {
+    ForceShare& share = shares_[r];
+    std::size_t first = region_start_[r], last = region_start_[r + 1];
+    for (std::size_t q = item_split_[r]; q < item_split_[r + 1]; ++q) {
+      first = std::min<std::size_t>(first, pair_item_reach_[q].first);
+      last = std::max<std::size_t>(last, pair_item_reach_[q].last + 1);
+    }
+    for (std::size_t q = wall_item_split_[r]; q < wall_item_split_[r + 1]; ++q)
+      for (std::size_t k = items_[q].begin; k < items_[q].end; ++k) {
+        const std::uint32_t i = lists[items_[q].wall][k].i;
+        first = std::min<std::size_t>(first, i);
+        last = std::max<std::size_t>(last, i + 1);
+      }
+    // Every entry is zero (the sum zeroes what it reads), so the window may move freely.
+    share.first_particle = static_cast<std::uint32_t>(first);
+    share.force_N.resize(last - first, Vec3::Zero());
+    share.torque_N_m.resize(has_torque_ ? last - first : 0, Vec3::Zero());
+  }
 }
 
 void Simulation::compute_forces(ThenMove then) {
   ParticleStore& p = particles_;
-  const std::size_t n = p.size();
   const int threads = threads_for_step(), shares = force_shares();
   const std::size_t interactions = interactions_.size();
-  // The contacts of each item at the last pass, before its groups restart.
-  if (groups_.size() == items_.size() * interactions) {
-    item_contacts_.assign(items_.size(), 0);
-    for (std::size_t g = 0; g < groups_.size(); ++g) item_contacts_[g / interactions] += groups_[g].refs.size();
+  // The contacts of each pair item at the last pass, before its groups restart.
+  if (groups_.size() >= pair_items_ * interactions) {
+    item_contacts_.assign(pair_items_, 0);
+    for (std::size_t g = 0; g < pair_items_ * interactions; ++g) item_contacts_[g / interactions] += groups_[g].refs.size();
   }
-  plan_work_items();
-  plan_shares();
+  plan_work();
   groups_.resize(items_.size() * interactions);
   for (Group& g : groups_) g.restart();
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
-  shares_.resize(shares);
-  for (ForceShare& share : shares_) {
-    // Zero between steps; a reordered store keeps its size, so only growth needs new zeros.
-    share.force_N.resize(n, Vec3::Zero());
-    share.torque_N_m.resize(has_torque_ ? n : 0, Vec3::Zero());
-  }
+  fit_share_buffers();
   thread_state_.resize(threads);
-  for (ThreadState& s : thread_state_) {
-    s.error = nullptr;
-    s.missing_pair = ~std::size_t{0};
-    s.missing_wall_particle = ~std::size_t{0};
-    s.moved_too_far = false;
+  for (ThreadState& s : thread_state_) s.moved_too_far = false;
+  for (ForceShare& share : shares_) {
+    share.error = nullptr;
+    share.missing_pair = ~std::size_t{0};
+    share.missing_wall_particle = ~std::size_t{0};
   }
   bool failed = false;
   auto pass = [&](int t, int team) {
     ThreadState& state = thread_state_[t];
     // Each share is a contiguous run of items (the cells of one part of the bed, so a thread
-    // writes its own cache lines), of about equal cost: equal numbers of candidates would give
-    // one share the dense bottom of a bed and the other its sparse top.
+    // writes its own cache lines), of about equal estimated cost: equal numbers of candidates
+    // would give one share the dense bottom of a bed and the other its sparse top.
     for (int s = t; s < shares; s += team) {
+      ForceShare& share = shares_[s];
       for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) {
-        gather_pair_contacts(q, state);
-        evaluate_item(q, shares_[s], state);
+        gather_pair_contacts(q, share, state);
+        evaluate_item(q, share);
       }
       for (std::size_t q = wall_item_split_[s]; q < wall_item_split_[s + 1]; ++q) {
-        gather_wall_contacts(q, state);
-        evaluate_item(q, shares_[s], state);
+        gather_wall_contacts(q, share, state);
+        evaluate_item(q, share);
       }
     }
 #pragma omp barrier
 #pragma omp single
-    for (const ThreadState& s : thread_state_)
+    for (const ForceShare& s : shares_)
       failed = failed || s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
     // (the single's implied barrier publishes `failed`)
+    // A thread sums the regions of the shares it filled: their lines are in its cache.
     if (!failed)
-      for (int r = t; r < threads; r += team) sum_forces(then, r, threads, state);
+      for (int r = t; r < shares; r += team) sum_forces(then, region_start_[r], region_start_[r + 1], state);
   };
   // One thread: no parallel region at all (starting one costs a team allocation per step).
   if (threads == 1) {
@@ -305,7 +372,8 @@ void Simulation::compute_forces(ThenMove then) {
       std::fill(share.torque_N_m.begin(), share.torque_N_m.end(), Vec3::Zero());
     }
 
-  for (const ThreadState& s : thread_state_) {
+  // Faults in share order: the same report whichever thread met them.
+  for (const ForceShare& s : shares_) {
     if (s.error) std::rethrow_exception(s.error);
     if (s.missing_pair != ~std::size_t{0}) {
       const PairCandidate& c = neighbours_->pairs()[s.missing_pair];
@@ -317,8 +385,8 @@ void Simulation::compute_forces(ThenMove then) {
                        interactions_.materials()[p.material[s.missing_wall_particle]].name + "' and '" +
                        interactions_.materials()[walls_[s.missing_wall]->material()].name + "' (wall " +
                        walls_[s.missing_wall]->name() + ")");
-    rebuild_due_ = rebuild_due_ || s.moved_too_far;
   }
+  for (const ThreadState& s : thread_state_) rebuild_due_ = rebuild_due_ || s.moved_too_far;
   totals_valid_ = false;
   force_time_s_ = time_s_;
 }
@@ -342,7 +410,7 @@ const ContactTotals& Simulation::contact_totals() const {
   return totals_;
 }
 
-void Simulation::gather_pair_contacts(std::size_t item, ThreadState& state) {
+void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state) {
   const ParticleStore& p = particles_;
   const double dt = settings_.time_step_s;
   const std::vector<PairCandidate>& pairs = neighbours_->pairs();
@@ -371,7 +439,7 @@ void Simulation::gather_pair_contacts(std::size_t item, ThreadState& state) {
     const PairCandidate c = pairs[u];
     const int g = interactions_.index(p.material[c.i], p.material[c.j]);
     if (g < 0) {
-      state.missing_pair = std::min<std::size_t>(state.missing_pair, u);
+      share.missing_pair = std::min<std::size_t>(share.missing_pair, u);
       continue;
     }
     touching[u] = 1;
@@ -402,7 +470,7 @@ void Simulation::gather_pair_contacts(std::size_t item, ThreadState& state) {
   }
 }
 
-void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
+void Simulation::gather_wall_contacts(std::size_t item, ForceShare& share, ThreadState& state) {
   const ParticleStore& p = particles_;
   const double dt = settings_.time_step_s;
   const WorkItem& work = items_[item];
@@ -414,7 +482,7 @@ void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
   try {
     walls_[w]->nearest_points(p.position_m, state.wall_indices, time_s_, state.wall_points);
   } catch (...) {
-    if (!state.error) state.error = std::current_exception();
+    if (!share.error) share.error = std::current_exception();
     return;
   }
   const int wall_material = walls_[w]->material();
@@ -431,9 +499,9 @@ void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
     }
     const int g = interactions_.index(p.material[c.i], wall_material);
     if (g < 0) {
-      if (state.missing_wall_particle == ~std::size_t{0}) {
-        state.missing_wall = w;
-        state.missing_wall_particle = c.i;
+      if (share.missing_wall_particle == ~std::size_t{0}) {
+        share.missing_wall = w;
+        share.missing_wall_particle = c.i;
       }
       continue;
     }
@@ -459,14 +527,14 @@ void Simulation::gather_wall_contacts(std::size_t item, ThreadState& state) {
   }
 }
 
-void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState& state) {
+void Simulation::evaluate_item(std::size_t item, ForceShare& share) {
   for (std::size_t g = 0; g < interactions_.size(); ++g) {
     Group& group = groups_[group_index(item, static_cast<int>(g))];
     if (group.batch.size() == 0) continue;
     try {
       interactions_.law(static_cast<int>(g)).evaluate(group.batch);
     } catch (...) {
-      if (!state.error) state.error = std::current_exception();
+      if (!share.error) share.error = std::current_exception();
       group.batch.result.resize(group.batch.size());
     }
     add_loads(group, share);
@@ -476,41 +544,42 @@ void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState&
 void Simulation::add_loads(const Group& group, ForceShare& share) const {
   Vec3* force = share.force_N.data();
   Vec3* torque = share.torque_N_m.data();
+  const std::uint32_t first = share.first_particle;  // the buffers hold particles first, first + 1, ...
   for (std::size_t k = 0; k < group.refs.size(); ++k) {
     const ContactKinematics& kin = group.batch.kinematics[k];
     const ContactResult& r = group.batch.result[k];
     const ContactRef& ref = group.refs[k];
     const Vec3 f = r.normal_force_N * kin.normal + r.tangential_force_N;
     const bool pair = ref.wall == ContactRef::no_wall;
-    force[ref.i] += f;
-    if (pair) force[ref.j] -= f;
+    force[ref.i - first] += f;
+    if (pair) force[ref.j - first] -= f;
     if (!has_torque_) continue;
     // The force acts at the contact point: torque = lever x F with lever = -lever_i n on i.
     const Vec3 n_cross_ft = kin.normal.cross(r.tangential_force_N);
-    torque[ref.i] += -ref.lever_i_m * n_cross_ft + r.extra_torque_on_i_N_m;
-    if (pair) torque[ref.j] += -ref.lever_j_m * n_cross_ft - r.extra_torque_on_i_N_m;
+    torque[ref.i - first] += -ref.lever_i_m * n_cross_ft + r.extra_torque_on_i_N_m;
+    if (pair) torque[ref.j - first] += -ref.lever_j_m * n_cross_ft - r.extra_torque_on_i_N_m;
   }
 }
 
-void Simulation::sum_forces(ThenMove then, int range, int ranges, ThreadState& state) {
+void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, ThreadState& state) {
   ParticleStore& p = particles_;
   const NeighbourList& list = *neighbours_;
   const double dt = settings_.time_step_s;
   const Vec3 gravity = settings_.gravity_m_per_s2;
   const bool torque = has_torque_;
-  // Equal runs, as the static loop of the kick and drift: a thread sums the particles it moved.
-  const std::size_t n = p.size();
-  for (std::size_t k = n * range / ranges; k < n * (range + 1) / ranges; ++k) {
+  for (std::size_t k = first; k < last; ++k) {
     const bool integrated = p.motion[k] == Motion::integrated;
     Vec3 force = (has_gravity_ && integrated) ? Vec3(p.mass_kg[k] * gravity) : Vec3::Zero();
     Vec3 moment = Vec3::Zero();
     // In share order, whichever thread filled a share; each buffer is left at zero.
     for (ForceShare& share : shares_) {
-      force += share.force_N[k];
-      share.force_N[k].setZero();
+      const std::size_t e = k - share.first_particle;  // wraps past the end below the window
+      if (e >= share.force_N.size()) continue;
+      force += share.force_N[e];
+      share.force_N[e].setZero();
       if (!torque) continue;
-      moment += share.torque_N_m[k];
-      share.torque_N_m[k].setZero();
+      moment += share.torque_N_m[e];
+      share.torque_N_m[e].setZero();
     }
     p.force_N[k] = force;
     p.torque_N_m[k] = moment;
@@ -558,7 +627,9 @@ double Simulation::gravitational_energy_J() const {
 
 std::size_t Simulation::memory_bytes() const {
   std::size_t bytes = particles_.memory_bytes() + (neighbours_ ? neighbours_->memory_bytes() : 0) + heap_bytes(groups_) +
-                      heap_bytes(shares_) + heap_bytes(prescribed_);
+                      heap_bytes(shares_) + heap_bytes(prescribed_) +
+                      heap_bytes(item_contacts_) + heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
+                      heap_bytes(item_first_particle_);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_)
     bytes += heap_bytes(g.batch.kinematics) + heap_bytes(g.batch.history) + heap_bytes(g.batch.result) + heap_bytes(g.refs);

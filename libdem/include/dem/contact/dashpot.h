@@ -12,8 +12,10 @@ struct Dashpot {
   double factor = 0.0;                     ///< multiplies sqrt(m* k)
   double coefficient_N_s_per_m = 0.0;      ///< constant part
   double coefficient(double effective_mass_kg, double stiffness_N_per_m) const {
-    return factor * std::sqrt(effective_mass_kg * stiffness_N_per_m) + coefficient_N_s_per_m;
+    return from_root(std::sqrt(effective_mass_kg * stiffness_N_per_m));
   }
+  /// The same from sqrt(m* k), for a law that has it already.
+  double from_root(double root_mass_stiffness) const { return factor * root_mass_stiffness + coefficient_N_s_per_m; }
 };
 
 struct DashpotPair {

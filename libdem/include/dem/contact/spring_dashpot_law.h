@@ -3,6 +3,7 @@
 // spring-dashpot with a Coulomb slider. Composed from small parts; one instantiation per
 // (normal, tangential) pair, chosen once when the interaction is built.
 #include <algorithm>
+#include <cmath>
 
 #include "dem/contact/contact_law.h"
 #include "dem/contact/dashpot.h"
@@ -16,12 +17,15 @@ template <class Normal, class Tangential>
 class SpringDashpotLaw : public ContactLawBase<SpringDashpotLaw<Normal, Tangential>> {
  public:
   SpringDashpotLaw(Normal normal, Tangential tangential, DashpotPair dashpots, double friction)
-      : normal_(normal), tangential_(tangential), dashpots_(dashpots), friction_(friction) {}
+      : normal_(normal), tangential_(tangential), dashpots_(dashpots), friction_(friction) {
+    if constexpr (requires { tangential_.root_ratio(); }) root_ratio_ = tangential_.root_ratio();
+  }
 
   ContactResult evaluate_contact(const ContactKinematics& c, ContactHistory& h) const {
     ContactResult r;
     const NormalElastic elastic = normal_.elastic(c, h);
-    const double c_n = dashpots_.normal.coefficient(c.effective_mass_kg, elastic.stiffness_N_per_m);
+    const double root_mass_stiffness = std::sqrt(c.effective_mass_kg * elastic.stiffness_N_per_m);
+    const double c_n = dashpots_.normal.from_root(root_mass_stiffness);
     r.normal_force_N = elastic.force_N + c_n * c.overlap_rate_m_per_s;
     r.normal_damping_power_W = c_n * c.overlap_rate_m_per_s * c.overlap_rate_m_per_s;
     r.elastic_energy_J = elastic.energy_J;
@@ -31,7 +35,12 @@ class SpringDashpotLaw : public ContactLawBase<SpringDashpotLaw<Normal, Tangenti
       Vec3& spring = h.tangential_displacement_m;
       tangential_spring::rotate_into_tangent_plane(spring, c.normal);
       tangential_spring::integrate(spring, v_t, c.time_step_s);
-      const double c_t = dashpots_.tangential.coefficient(c.effective_mass_kg, k_t);
+      // A constant stiffness ratio saves a square root per contact.
+      double c_t;
+      if constexpr (requires { tangential_.root_ratio(); })
+        c_t = dashpots_.tangential.from_root(root_ratio_ * root_mass_stiffness);
+      else
+        c_t = dashpots_.tangential.coefficient(c.effective_mass_kg, k_t);
       r.tangential_force_N = -k_t * spring - c_t * v_t;
       const double limit = friction_ * std::max(r.normal_force_N, 0.0);
       r.sliding = tangential_spring::cap_at_coulomb_limit(r.tangential_force_N, spring, k_t, limit);
@@ -54,6 +63,7 @@ class SpringDashpotLaw : public ContactLawBase<SpringDashpotLaw<Normal, Tangenti
   Tangential tangential_;
   DashpotPair dashpots_;
   double friction_;
+  double root_ratio_ = 0.0;  ///< sqrt(k_t / k_n) where the tangential part has one
 };
 
 }  // namespace dem

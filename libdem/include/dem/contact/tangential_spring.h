@@ -30,8 +30,15 @@ inline bool cap_at_coulomb_limit(Vec3& force_N, Vec3& displacement_m, double sti
   // Squared magnitudes: a contact that sticks needs no square root.
   const double magnitude2 = force_N.squaredNorm();
   if (magnitude2 <= limit_N * limit_N) return false;
-  force_N *= limit_N / std::sqrt(magnitude2);
-  if (stiffness_N_per_m > 0.0) displacement_m = force_N * (-1.0 / stiffness_N_per_m);
+  const double magnitude = std::sqrt(magnitude2);
+  if (stiffness_N_per_m > 0.0) {
+    // One division for both: s = -F_trial mu F_n / (|F_trial| k), F = -k s.
+    const double spring_scale = limit_N / (magnitude * stiffness_N_per_m);
+    displacement_m = force_N * -spring_scale;
+    force_N *= spring_scale * stiffness_N_per_m;
+  } else {
+    force_N *= limit_N / magnitude;
+  }
   return true;
 }
 

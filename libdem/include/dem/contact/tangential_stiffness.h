@@ -19,6 +19,8 @@ struct RatioTangential {
   double stiffness(const ContactKinematics&, double normal_stiffness_N_per_m) const {
     return ratio * normal_stiffness_N_per_m;
   }
+  /// sqrt(k_t / k_n): the law takes the tangential dashpot's sqrt(m* k_t) from the normal one's.
+  double root_ratio() const { return std::sqrt(ratio); }
 };
 
 /// Mindlin no-slip stiffness k_t = 8 G* sqrt(R* delta) (Mindlin 1949; Di Renzo & Di Maio 2004, eq. 9).

@@ -114,21 +114,26 @@ class Simulation {
     void restart();
   };
   /// The forces and torques that one share of the work items puts on the particles. The items
-  /// are split into force_shares() runs (two for one thread or two), each with its own buffer,
-  /// and a particle's force is the sum of the shares in share order: the same additions in the
-  /// same order with 1 or 2 threads. Zero between steps.
+  /// are split into force_shares() runs, each with its own buffer, and a particle's force is the
+  /// sum of the shares in share order: the same additions in the same order with 1 or 2
+  /// threads. A share's items are the pairs of one region of the store
+  /// (cell order: one part of the bed) and the wall candidates of its particles, so its buffer
+  /// covers only the particles its items reach (a region and the cells next to it), not the
+  /// whole store. Zero between steps.
   struct ForceShare {
-    std::vector<Vec3> force_N, torque_N_m;
+    std::vector<Vec3> force_N, torque_N_m;  ///< of particles first_particle, first_particle + 1, ...
+    std::uint32_t first_particle = 0;
+    /// What the share's items found. No exception may leave a parallel region, so a share keeps
+    /// its first one and the step rethrows the first share's afterwards.
+    std::exception_ptr error;
+    std::size_t missing_pair = ~std::size_t{0};  ///< a touching pair without an interaction
+    std::size_t missing_wall = 0, missing_wall_particle = ~std::size_t{0};
   };
   /// What follows the force sum for each integrated particle.
   enum class ThenMove { nothing, half_kick, kick_drift, drift_kick };
 
-  /// What one thread of the force pass found. No exception may leave a parallel region, so each
-  /// thread keeps its first one and the step rethrows it (the first thread's first) afterwards.
+  /// One thread's scratch in the force pass, and whether a particle it moved left the skin.
   struct ThreadState {
-    std::exception_ptr error;
-    std::size_t missing_pair = ~std::size_t{0};  ///< a touching pair without an interaction
-    std::size_t missing_wall = 0, missing_wall_particle = ~std::size_t{0};
     bool moved_too_far = false;
     std::vector<std::uint32_t> touching_candidates;  ///< scratch of gather_pair_contacts
     std::vector<std::uint32_t> wall_indices;
@@ -147,17 +152,21 @@ class Simulation {
     int wall;  ///< -1: pairs
     std::size_t begin, end;
   };
-  void plan_work_items();
-  /// Splits the items into force_shares() contiguous runs of about equal estimated cost
-  /// (candidates, and the contacts each item had at the last step).
-  void plan_shares();
-  void gather_pair_contacts(std::size_t item, ThreadState& state);
-  void gather_wall_contacts(std::size_t item, ThreadState& state);
-  void evaluate_item(std::size_t item, ForceShare& share, ThreadState& state);
+  /// Cuts the pair candidates into items, splits them into force_shares() contiguous runs of
+  /// about equal estimated cost (candidates, and the contacts of the last step, with the wall
+  /// candidates of their particles), and gives each share the wall items of its region.
+  void plan_work();
+  /// The lowest and highest particle index of each pair item, kept until the next rebuild.
+  void refresh_pair_item_reach();
+  /// Sizes each share's buffer to the particles its items reach.
+  void fit_share_buffers();
+  void gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state);
+  void gather_wall_contacts(std::size_t item, ForceShare& share, ThreadState& state);
+  void evaluate_item(std::size_t item, ForceShare& share);
   /// Adds the forces and torques of a group's evaluated contacts to a share's buffer.
   void add_loads(const Group& group, ForceShare& share) const;
-  /// Sums the shares of the particles of range `range` of `ranges` equal ones, then moves them.
-  void sum_forces(ThenMove then, int range, int ranges, ThreadState& state);
+  /// Sums the shares of particles [first, last), then moves them.
+  void sum_forces(ThenMove then, std::size_t first, std::size_t last, ThreadState& state);
   /// Runs of items, each with its buffer: at least two, so that one thread and two add the same way.
   int force_shares() const { return std::max(2, thread_count()); }
   std::size_t group_index(std::size_t item, int interaction) const { return item * interactions_.size() + interaction; }
@@ -180,9 +189,17 @@ class Simulation {
   std::size_t rebuilds_since_sort_ = 0;
   std::vector<WorkItem> items_;
   std::size_t pair_items_ = 0;  ///< items_[0, pair_items_) are pair chunks, the rest wall chunks
-  std::vector<std::size_t> item_contacts_;   ///< touching contacts of each item at the last force pass
+  std::vector<std::size_t> item_contacts_;   ///< touching contacts of each pair item at the last force pass
+  struct IndexRange {
+    std::uint32_t first, last;  ///< particles [first, last]
+  };
+  std::vector<IndexRange> pair_item_reach_;  ///< by pair item, for the list of rebuild pair_item_reach_rebuild_
+  std::size_t pair_item_reach_rebuild_ = ~std::size_t{0};
   std::vector<std::size_t> item_split_;      ///< share s has items_[item_split_[s], item_split_[s + 1]) ...
-  std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of the same range here
+  std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of its region here
+  std::vector<std::size_t> region_start_;     ///< share s's region: particles [region_start_[s], region_start_[s + 1])
+  std::vector<std::size_t> item_cost_;          ///< scratch of plan_work
+  std::vector<std::uint32_t> item_first_particle_;  ///< scratch of plan_work
   bool started_ = false;
   bool has_gravity_ = false;
   bool has_torque_ = true;
