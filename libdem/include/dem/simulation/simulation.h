@@ -7,8 +7,9 @@
 // run: no wall, no torque (frictionless laws), no prescribed-motion or no gravity code runs in a
 // scene without them.
 //
-// Threads (OpenMP): the items form max(2, threads) shares of contiguous items, each with its own
-// force buffer, summed in share order; so a run gives bitwise the same results with 1 and 2
+// Threads (OpenMP): the items form max(2, threads) shares of contiguous items (one region of the
+// store each), each with its own force buffer over the particles it reaches, summed in share
+// order; so a run gives bitwise the same results with 1 and 2
 // threads (tests/unit/threads_determinism_test), and with T > 2 threads it sums T shares (the
 // same forces, added in another order). At a neighbour rebuild the simulation may reorder the
 // particle store into cell order (spatial sort, SimulationSettings::spatial_sort_*): hold stable
