@@ -4,11 +4,14 @@
 // items form two shares, each adding its contacts into its own buffer in item order, and each
 // particle adds the shares in order, whichever thread ran them, so no tolerance is needed; a
 // difference in the last bit would grow and show here. With 3 threads there are 3 shares: the
-// same forces added in another order, equal to round-off.
+// same forces added in another order, equal to round-off. And since 1 and 2 threads would agree
+// even if both lost a contact the same way, every particle's force and torque is checked against
+// the sum of the kept contact records (with 1, 2 and 3 threads).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "dem/contact/contact_law_spec.h"
@@ -31,7 +34,7 @@ struct Outcome {
 /// 2,600 balls of 1.5 mm in a pot of 30 mm radius: a simple cubic lattice pressed by 1 um at
 /// every contact (and onto the floor), with random velocities and spins, around a blade of 9
 /// prescribed balls turning at 600 rpm.
-Outcome run(int threads, Integrator integrator, int steps) {
+std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator) {
   ContactLawSpec law;
   law.normal.incremental = true;
   law.tangential = {TangentialModel::linear_ratio, 0.2};
@@ -59,6 +62,11 @@ Outcome run(int threads, Integrator integrator, int steps) {
     if (!clear) continue;
     sim->particles().add({-1, 0, r, density, x, Vec3(u(rng), u(rng), u(rng)) * 0.3, Vec3(u(rng), u(rng), u(rng)) * 50.0});
   }
+  return sim;
+}
+
+Outcome run(int threads, Integrator integrator, int steps) {
+  auto sim = mill_like_scene(threads, integrator);
   for (int s = 0; s < steps; ++s) sim->step();
 
   Outcome out;
@@ -119,6 +127,53 @@ TEST_CASE("Threads: 3 threads (3 shares, on a team of 2) add the same forces in 
   double worst_m = 0.0;
   for (std::size_t k = 0; k < one_run.x.size(); ++k) worst_m = std::max(worst_m, (three_run.x[k] - one_run.x[k]).norm());
   CHECK(worst_m < 1e-9);
+}
+
+TEST_CASE("Threads: every particle's force and torque is the sum of its contacts' records", "[simulation][threads]") {
+  // The force pass adds each contact into the buffer of its share, which covers only the particles
+  // the share's items reach; the sum adds the buffers that cover a particle. Summed here instead in
+  // one loop over the kept contact records, particle by particle: a contact lost or added twice by
+  // a share's window, its region or the sum would show as a difference of a whole contact force.
+  for (int threads : {1, 2, 3}) {
+    INFO(threads << " threads");
+    auto sim = mill_like_scene(threads, Integrator::velocity_verlet);
+    for (int s = 0; s < 200; ++s) sim->step();  // past rebuilds and a spatial sort
+    REQUIRE(sim->neighbours().rebuild_count() >= 3);
+    const ParticleStore& p = sim->particles();
+    std::vector<Vec3> force(p.size(), Vec3::Zero()), torque(p.size(), Vec3::Zero());
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (p.motion[k] == Motion::integrated) force[k] = p.mass_kg[k] * Vec3(0, 0, -9.81);
+    std::size_t walls = 0;
+    sim->for_each_contact([&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& r) {
+      const Vec3 f = r.normal_force_N * kin.normal + r.tangential_force_N;
+      // The force acts at the contact point, lever_i along -n from i and lever_j along +n from j.
+      const Vec3 t_i = (-ref.lever_i_m * kin.normal).cross(f) + r.extra_torque_on_i_N_m;
+      force[ref.i] += f;
+      torque[ref.i] += t_i;
+      if (ref.wall != ContactRef::no_wall) {
+        ++walls;
+        return;
+      }
+      force[ref.j] -= f;
+      torque[ref.j] += (ref.lever_j_m * kin.normal).cross(-f) - r.extra_torque_on_i_N_m;
+    });
+    REQUIRE(walls > 50);
+    REQUIRE(sim->contact_totals().pair_contacts > 500);
+    double largest_N = 0.0, worst_N = 0.0, largest_N_m = 0.0, worst_N_m = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      largest_N = std::max(largest_N, force[k].norm());
+      worst_N = std::max(worst_N, (p.force_N[k] - force[k]).norm());
+      largest_N_m = std::max(largest_N_m, torque[k].norm());
+      worst_N_m = std::max(worst_N_m, (p.torque_N_m[k] - torque[k]).norm());
+    }
+    INFO("force: largest " << largest_N << " N, worst difference " << worst_N << " N; torque: largest "
+                           << largest_N_m << " N m, worst difference " << worst_N_m << " N m");
+    REQUIRE(largest_N > 0.1);
+    REQUIRE(largest_N_m > 0.0);
+    // Sums of about ten terms in another order: round-off.
+    CHECK(worst_N <= 1e-13 * largest_N);
+    CHECK(worst_N_m <= 1e-13 * largest_N_m);
+  }
 }
 
 TEST_CASE("Threads: a thread count below zero is refused", "[simulation][threads]") {
