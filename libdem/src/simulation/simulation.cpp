@@ -298,6 +298,9 @@ void Simulation::fit_share_buffers() {
       first = std::min<std::size_t>(first, pair_item_reach_[q].first);
       last = std::max<std::size_t>(last, pair_item_reach_[q].last + 1);
     }
+    // The wall items hold the candidates of the region as long as each wall's list is in index
+    // order (the rebuild makes it so); their particles are still read here, not assumed: a write
+    // outside the window would corrupt memory, and it costs one pass over a few thousand indices.
     for (std::size_t q = wall_item_split_[r]; q < wall_item_split_[r + 1]; ++q)
       for (std::size_t k = items_[q].begin; k < items_[q].end; ++k) {
         const std::uint32_t i = lists[items_[q].wall][k].i;
