@@ -13,6 +13,7 @@ option(DEM_BUILD_APPS "Build the dem driver app" ON)
 option(DEM_BUILD_TESTS "Build the tests" ON)
 option(DEM_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(DEM_USE_OPENMP "Run the step on several threads with OpenMP (when the compiler has it)" ON)
+option(DEM_NATIVE_ARCH "Compile dem::core for the build machine's CPU (-march=native: the contact law's loop then uses its widest SIMD); OFF for a library that must run on other x86-64 CPUs" ON)
 
 include(GNUInstallDirs)
 add_subdirectory(libdem)

@@ -14,8 +14,19 @@ target_include_directories(dem_core PUBLIC
 target_link_libraries(dem_core PUBLIC Eigen3::Eigen)
 target_compile_features(dem_core PUBLIC cxx_std_20)
 target_compile_options(dem_core PRIVATE -Wall -Wextra)
-# sqrt without the errno check: inlined and vectorisable, with the same correctly rounded results.
-target_compile_options(dem_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
+# sqrt without the errno check, and floating-point operations that may be evaluated for SIMD lanes
+# whose result is discarded (libdem never enables FP traps): both let the contact law's loop
+# vectorise, with the same correctly rounded results.
+target_compile_options(dem_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math>)
+if(DEM_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native DEM_COMPILER_HAS_MARCH_NATIVE)
+  if(DEM_COMPILER_HAS_MARCH_NATIVE)
+    # PRIVATE: code that links dem::core keeps its own flags (the public headers hold no type whose
+    # layout depends on the SIMD width: Vec3 is 24 bytes, unaligned, either way).
+    target_compile_options(dem_core PRIVATE -march=native -ffp-contract=off)
+  endif()
+endif()
 if(DEM_USE_OPENMP)
   find_package(OpenMP COMPONENTS CXX)
   if(OpenMP_CXX_FOUND)

@@ -40,21 +40,19 @@ double hertz_overlap_m(double load_N, double effective_radius_m, double effectiv
 TEST_CASE("DMT law: contact force is Hertz minus 4 pi gamma R*", "[custom_contact]") {
   const double gamma = 0.05, r_star = 2.5e-6;  // two 5 um spheres
   auto law = ContactLawRegistry::global().create(dmt_spec(gamma));
-  ContactHistory history;
   ContactBatch batch;
   for (double overlap : {1e-15, 2e-8}) {
     ContactKinematics k;
     k.overlap_m = overlap;
     k.effective_radius_m = r_star;
     k.effective_mass_kg = 1e-12;
-    batch.kinematics.push_back(k);
-    batch.history.push_back(&history);
+    batch.append(k, ContactHistory{});
   }
   law->evaluate(batch);
   const double pull = 4.0 * pi * gamma * r_star;  // 1.571e-6 N
   const double e_star = effective_youngs_modulus_Pa(alumina, alumina);
-  CHECK(batch.result[0].normal_force_N == Approx(-pull).epsilon(1e-9));
-  CHECK(batch.result[1].normal_force_N ==
+  CHECK(batch.result(0).normal_force_N == Approx(-pull).epsilon(1e-9));
+  CHECK(batch.result(1).normal_force_N ==
         Approx(4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(2e-8, 1.5) - pull).epsilon(1e-12));
 }
 

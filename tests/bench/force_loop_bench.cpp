@@ -20,29 +20,29 @@ void set_per_contact_counters(benchmark::State& state, std::size_t contacts) {
 
 void BM_contact_law(benchmark::State& state, LawCase law_case) {
   const ContactLaw& law = scene(law_case).sim->interactions().law(0);
-  ContactBatch& batch = scene(law_case).contacts->batch;
+  ContactBatch& batch = scene(law_case).contacts;
   law.evaluate(batch);  // sizes the results outside the timing
   if (law_case == LawCase::user_linear) {
     // Same arithmetic as the built-in linear law: the results must agree bit for bit.
     ContactBatch reference = batch;
     scene(LawCase::linear_none).sim->interactions().law(0).evaluate(reference);
     for (std::size_t k = 0; k < batch.size(); ++k)
-      if (batch.result[k].normal_force_N != reference.result[k].normal_force_N ||
-          batch.result[k].normal_damping_power_W != reference.result[k].normal_damping_power_W ||
-          batch.result[k].elastic_energy_J != reference.result[k].elastic_energy_J) {
+      if (batch.result(k).normal_force_N != reference.result(k).normal_force_N ||
+          batch.result(k).normal_damping_power_W != reference.result(k).normal_damping_power_W ||
+          batch.result(k).elastic_energy_J != reference.result(k).elastic_energy_J) {
         state.SkipWithError("user_linear differs from the built-in linear law");
         return;
       }
   }
   for (auto _ : state) {
     law.evaluate(batch);
-    benchmark::DoNotOptimize(batch.result.data());
+    benchmark::DoNotOptimize(batch[ContactField::normal_force_N]);
     benchmark::ClobberMemory();
   }
   set_per_contact_counters(state, batch.size());
   // The kinematics stay frozen, so tangential springs grow until their contact slides.
   std::size_t sliding = 0;
-  for (const ContactResult& r : batch.result) sliding += r.sliding;
+  for (std::size_t k = 0; k < batch.size(); ++k) sliding += batch.result(k).sliding;
   state.counters["sliding_fraction"] = static_cast<double>(sliding) / static_cast<double>(batch.size());
 }
 

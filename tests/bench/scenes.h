@@ -76,28 +76,22 @@ inline ContactLawSpec law_spec(LawCase c) {
   return s;
 }
 
-/// The touching contacts of a simulation's last force evaluation, copied with their own histories.
-struct FrozenBatch {
+/// The touching contacts of a simulation's last force evaluation, with fresh histories.
+inline ContactBatch frozen_batch(const Simulation& sim) {
   ContactBatch batch;
-  std::vector<ContactHistory> histories;
-
-  explicit FrozenBatch(const Simulation& sim) {
-    sim.for_each_contact([&](const ContactRef&, const ContactKinematics& k, const ContactResult&) {
-      batch.kinematics.push_back(k);
-    });
-    histories.resize(batch.size());
-    for (ContactHistory& h : histories) batch.history.push_back(&h);
-  }
-  FrozenBatch(const FrozenBatch&) = delete;  // batch.history points into histories
-  FrozenBatch& operator=(const FrozenBatch&) = delete;
-};
+  batch.time_step_s = sim.settings().time_step_s;
+  sim.for_each_contact([&](const ContactRef&, const ContactKinematics& k, const ContactResult&) {
+    batch.append(k, ContactHistory{});
+  });
+  return batch;
+}
 
 /// The packing as a simulation with one law, started (forces and contacts evaluated once), with
 /// its contacts frozen at that state and the state kept, so that every benchmark starts from the
 /// same contacts whatever ran before.
 struct PackedScene {
   std::unique_ptr<Simulation> sim;
-  std::unique_ptr<FrozenBatch> contacts;
+  ContactBatch contacts;
   std::vector<Vec3> position_m, velocity_m_per_s, angular_velocity_rad_per_s, force_N, torque_N_m;
 
   PackedScene(std::size_t n, LawCase law)
@@ -107,7 +101,7 @@ struct PackedScene {
     sim->interactions().set(m, m, law_spec(law));
     add_dense_packing(sim->particles(), n, m);
     sim->step();
-    contacts = std::make_unique<FrozenBatch>(*sim);
+    contacts = frozen_batch(*sim);
     const ParticleStore& p = sim->particles();
     position_m = p.position_m;
     velocity_m_per_s = p.velocity_m_per_s;

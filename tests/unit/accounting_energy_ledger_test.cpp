@@ -64,7 +64,7 @@ ContactLawSpec restitution_law() {
 // damping (sticking) or friction (sliding).
 struct DashpotOnlyTangential {
   static constexpr bool active = true;
-  double stiffness(const ContactKinematics&, double) const { return 0.0; }
+  double stiffness(double, double, double) const { return 0.0; }
 };
 
 void use_viscous_coulomb_law(Simulation& sim) {

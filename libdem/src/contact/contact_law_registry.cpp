@@ -27,8 +27,9 @@ std::unique_ptr<ContactLaw> with_tangential(const ContactLawSpec& s, Normal norm
 std::unique_ptr<ContactLaw> make_spring_dashpot_law(const ContactLawSpec& s) {
   if (s.normal.model == NormalModel::linear)
     return with_tangential(s, LinearNormal{s.normal.stiffness_N_per_m});
-  return with_tangential(
-      s, HertzNormal{effective_youngs_modulus_Pa(s.material_a, s.material_b), s.normal.incremental});
+  const HertzNormal hertz{effective_youngs_modulus_Pa(s.material_a, s.material_b)};
+  if (s.normal.incremental) return with_tangential(s, IncrementalHertzNormal{hertz});
+  return with_tangential(s, hertz);
 }
 
 ContactLawRegistry& ContactLawRegistry::global() {

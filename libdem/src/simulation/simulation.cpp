@@ -54,14 +54,11 @@ void fit_room(std::vector<T>& v, std::size_t wanted) {
 void Simulation::Group::restart() {
   const std::size_t last = refs.size();
   const std::size_t wanted = last == 0 ? 0 : last + last / 16 + 8;  // no room kept for a group that stays empty
-  batch.clear();
+  batch.clear_and_fit(wanted);
   refs.clear();
-  fit_room(batch.kinematics, wanted);
-  fit_room(batch.history, wanted);
+  history_home.clear();
   fit_room(refs, wanted);
-  // Results are resized to the batch, not appended to: they keep their size, so that the resize
-  // does not construct them anew every step.
-  fit_room(batch.result, wanted);
+  fit_room(history_home, wanted);
 }
 
 Simulation::Simulation(SimulationSettings settings) : settings_(settings) {
@@ -229,9 +226,10 @@ void Simulation::plan_work() {
   refresh_pair_item_reach();
 
   // Estimated cost per pair item, in candidate tests. From the profile of the reference case: a
-  // contact (kinematics, law, loads) costs about 12 tests, a wall candidate (nearest point) 5,
-  // the sum and move of a particle 2. The contacts of the last pass stand in for this one's.
-  constexpr std::size_t contact_cost = 12, wall_candidate_cost = 5, particle_cost = 2;
+  // contact (kinematics, law, loads) costs about 12 tests, a wall candidate (nearest point) 5.
+  // The contacts of the last pass stand in for this one's. (The sum and move of the particles
+  // comes after a barrier and is split by particle count.)
+  constexpr std::size_t contact_cost = 12, wall_candidate_cost = 5;
   std::vector<std::size_t>& cost = item_cost_;
   cost.resize(pair_items_);
   const bool known = item_contacts_.size() == pair_items_;
@@ -243,8 +241,6 @@ void Simulation::plan_work() {
     cost[q] = items_[q].end - items_[q].begin + (known ? contact_cost * item_contacts_[q] : 0);
     start[q] = std::max(pairs[items_[q].begin].i, q == 0 ? 0u : start[q - 1]);
   }
-  for (std::size_t q = 0; q < pair_items_; ++q)
-    cost[q] += particle_cost * ((q + 1 < pair_items_ ? start[q + 1] : n) - start[q]);
   // Wall candidates (each list in index order) count with the item whose region holds them.
   for (const std::vector<WallCandidate>& list : neighbours_->wall_candidates()) {
     std::size_t q = 0;
@@ -325,7 +321,10 @@ void Simulation::compute_forces(ThenMove then) {
   }
   plan_work();
   groups_.resize(items_.size() * interactions);
-  for (Group& g : groups_) g.restart();
+  for (Group& g : groups_) {
+    g.restart();
+    g.batch.time_step_s = settings_.time_step_s;
+  }
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
   fit_share_buffers();
@@ -358,9 +357,10 @@ void Simulation::compute_forces(ThenMove then) {
     for (const ForceShare& s : shares_)
       failed = failed || s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
     // (the single's implied barrier publishes `failed`)
-    // A thread sums the regions of the shares it filled: their lines are in its cache.
-    if (!failed)
-      for (int r = t; r < shares; r += team) sum_forces(then, region_start_[r], region_start_[r + 1], state);
+    // The sum costs the same for every particle, so each thread takes an equal run of them (not
+    // the regions it filled: a sparse region has more particles per contact, and the other
+    // thread would wait for it at the region's end).
+    if (!failed) sum_forces(then, p.size() * t / team, p.size() * (t + 1) / team, state);
   };
   // One thread: no parallel region at all (starting one costs a team allocation per step).
   if (threads == 1) {
@@ -401,12 +401,13 @@ const ContactTotals& Simulation::contact_totals() const {
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const Group& group = groups_[g];
     (g < pair_groups ? totals_.pair_contacts : totals_.wall_contacts) += group.refs.size();
-    for (std::size_t k = 0; k < group.refs.size(); ++k) {
-      const ContactResult& r = group.batch.result[k];
-      totals_.elastic_energy_J += r.elastic_energy_J;
-      totals_.normal_damping_power_W += r.normal_damping_power_W;
-      totals_.tangential_damping_power_W += r.tangential_damping_power_W;
-      totals_.friction_power_W += r.friction_power_W;
+    using F = ContactField;
+    const ContactColumns b = group.batch.columns();
+    for (std::size_t k = 0; k < group.batch.size(); ++k) {
+      totals_.elastic_energy_J += b[F::elastic_energy_J][k];
+      totals_.normal_damping_power_W += b[F::normal_damping_power_W][k];
+      totals_.tangential_damping_power_W += b[F::tangential_damping_power_W][k];
+      totals_.friction_power_W += b[F::friction_power_W][k];
     }
   }
   totals_valid_ = true;
@@ -415,7 +416,6 @@ const ContactTotals& Simulation::contact_totals() const {
 
 void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state) {
   const ParticleStore& p = particles_;
-  const double dt = settings_.time_step_s;
   const std::vector<PairCandidate>& pairs = neighbours_->pairs();
   std::vector<std::uint8_t>& touching = neighbours_->pair_touching();
   std::vector<ContactHistory>& histories = neighbours_->pair_histories();
@@ -464,18 +464,15 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
     k.relative_angular_velocity_rad_per_s = p.angular_velocity_rad_per_s[c.i] - p.angular_velocity_rad_per_s[c.j];
     k.effective_radius_m = p.radius_m[c.i] * p.radius_m[c.j] / reach;
     k.effective_mass_kg = p.effective_mass_kg(c.i, c.j);
-    k.time_step_s = dt;
-    const std::size_t gi = group_index(item, g);
-    Group& group = groups_[gi];
-    group.batch.kinematics.push_back(k);
-    group.batch.history.push_back(&histories[u]);
+    Group& group = groups_[group_index(item, g)];
+    group.batch.append(k, histories[u]);
+    group.history_home.push_back(&histories[u]);
     group.refs.push_back({c.i, c.j, ContactRef::no_wall, lever_i, lever_j});
   }
 }
 
 void Simulation::gather_wall_contacts(std::size_t item, ForceShare& share, ThreadState& state) {
   const ParticleStore& p = particles_;
-  const double dt = settings_.time_step_s;
   const WorkItem& work = items_[item];
   const auto w = static_cast<std::size_t>(work.wall);
   std::vector<WallCandidate>& list = neighbours_->wall_candidates()[w];
@@ -521,11 +518,9 @@ void Simulation::gather_wall_contacts(std::size_t item, ForceShare& share, Threa
     kin.relative_angular_velocity_rad_per_s = p.angular_velocity_rad_per_s[c.i];
     kin.effective_radius_m = p.radius_m[c.i];
     kin.effective_mass_kg = p.mass_kg[c.i];
-    kin.time_step_s = dt;
-    const std::size_t gi = group_index(item, g);
-    Group& group = groups_[gi];
-    group.batch.kinematics.push_back(kin);
-    group.batch.history.push_back(&c.history);
+    Group& group = groups_[group_index(item, g)];
+    group.batch.append(kin, c.history);
+    group.history_home.push_back(&c.history);
     group.refs.push_back({c.i, 0, static_cast<std::uint32_t>(w), lever_i, 0.0});
   }
 }
@@ -538,8 +533,10 @@ void Simulation::evaluate_item(std::size_t item, ForceShare& share) {
       interactions_.law(static_cast<int>(g)).evaluate(group.batch);
     } catch (...) {
       if (!share.error) share.error = std::current_exception();
-      group.batch.result.resize(group.batch.size());
+      group.batch.clear_results();
     }
+    const ContactColumns columns = group.batch.columns();
+    for (std::size_t k = 0; k < group.batch.size(); ++k) *group.history_home[k] = columns.history(k);
     add_loads(group, share);
   }
 }
@@ -548,19 +545,22 @@ void Simulation::add_loads(const Group& group, ForceShare& share) const {
   Vec3* force = share.force_N.data();
   Vec3* torque = share.torque_N_m.data();
   const std::uint32_t first = share.first_particle;  // the buffers hold particles first, first + 1, ...
+  using F = ContactField;
+  const ContactColumns b = group.batch.columns();
   for (std::size_t k = 0; k < group.refs.size(); ++k) {
-    const ContactKinematics& kin = group.batch.kinematics[k];
-    const ContactResult& r = group.batch.result[k];
     const ContactRef& ref = group.refs[k];
-    const Vec3 f = r.normal_force_N * kin.normal + r.tangential_force_N;
+    const Vec3 normal(b[F::normal_x][k], b[F::normal_y][k], b[F::normal_z][k]);
+    const Vec3 tangential(b[F::tangential_force_x][k], b[F::tangential_force_y][k], b[F::tangential_force_z][k]);
+    const Vec3 f = b[F::normal_force_N][k] * normal + tangential;
     const bool pair = ref.wall == ContactRef::no_wall;
     force[ref.i - first] += f;
     if (pair) force[ref.j - first] -= f;
     if (!has_torque_) continue;
     // The force acts at the contact point: torque = lever x F with lever = -lever_i n on i.
-    const Vec3 n_cross_ft = kin.normal.cross(r.tangential_force_N);
-    torque[ref.i - first] += -ref.lever_i_m * n_cross_ft + r.extra_torque_on_i_N_m;
-    if (pair) torque[ref.j - first] += -ref.lever_j_m * n_cross_ft - r.extra_torque_on_i_N_m;
+    const Vec3 n_cross_ft = normal.cross(tangential);
+    const Vec3 extra(b[F::extra_torque_x][k], b[F::extra_torque_y][k], b[F::extra_torque_z][k]);
+    torque[ref.i - first] += -ref.lever_i_m * n_cross_ft + extra;
+    if (pair) torque[ref.j - first] += -ref.lever_j_m * n_cross_ft - extra;
   }
 }
 
@@ -635,7 +635,7 @@ std::size_t Simulation::memory_bytes() const {
                       heap_bytes(item_first_particle_);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_)
-    bytes += heap_bytes(g.batch.kinematics) + heap_bytes(g.batch.history) + heap_bytes(g.batch.result) + heap_bytes(g.refs);
+    bytes += g.batch.memory_bytes() + heap_bytes(g.history_home) + heap_bytes(g.refs);
   for (const ThreadState& s : thread_state_) bytes += heap_bytes(s.touching_candidates) + heap_bytes(s.wall_indices) + heap_bytes(s.wall_points);
   return bytes;
 }

@@ -1,32 +1,18 @@
 #pragma once
 // The extension point for contact laws. A law is called once per batch of contacts (one
 // virtual call per interaction per step); ContactLawBase runs the loop over the batch and
-// calls the subclass's per-contact function statically, so the compiler inlines it.
+// calls the subclass's per-contact function statically, so the compiler inlines it. (The
+// built-in SpringDashpotLaw runs its own loop over the batch's arrays, which vectorises.)
 #include <cstddef>
-#include <string_view>
-#include <vector>
 
-#include "dem/contact/contact_state.h"
+#include "dem/contact/contact_batch.h"
 
 namespace dem {
-
-/// Contacts that share one interaction (pair of materials), laid out for one pass of the law.
-struct ContactBatch {
-  std::vector<ContactKinematics> kinematics;
-  std::vector<ContactHistory*> history;
-  std::vector<ContactResult> result;
-
-  std::size_t size() const { return kinematics.size(); }
-  void clear() {
-    kinematics.clear();
-    history.clear();
-  }
-};
 
 class ContactLaw {
  public:
   virtual ~ContactLaw() = default;
-  /// Fills batch.result[k] for every contact k of the batch, updating batch.history[k].
+  /// Fills the result fields of every contact of the batch, updating its history fields.
   /// The simulation may call it on different batches from several threads at once: a law keeps
   /// its per-contact state in the histories, never in itself.
   virtual void evaluate(ContactBatch& batch) const = 0;
@@ -46,9 +32,13 @@ class ContactLawBase : public ContactLaw {
   void evaluate(ContactBatch& batch) const final {
     const Derived& law = static_cast<const Derived&>(*this);
     const std::size_t n = batch.size();
-    batch.result.resize(n);
-    for (std::size_t k = 0; k < n; ++k)
-      batch.result[k] = law.evaluate_contact(batch.kinematics[k], *batch.history[k]);
+    const ContactColumns columns = batch.columns();
+    for (std::size_t k = 0; k < n; ++k) {
+      ContactHistory history = columns.history(k);
+      const ContactResult result = law.evaluate_contact(columns.kinematics(k), history);
+      columns.set_history(k, history);
+      columns.set_result(k, result);
+    }
   }
 };
 

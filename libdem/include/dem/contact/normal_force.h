@@ -15,25 +15,40 @@ struct NormalElastic {
 };
 
 /// Hertz: F = 4/3 E* sqrt(R*) delta^1.5 (Johnson 1985, eq. 4.23); dF/d(delta) = 2 E* sqrt(R* delta).
-/// Incremental form (the source study): F_{n+1} = F_n + k_n(delta_{n+1}) (delta_{n+1} - delta_n),
-/// kept in the contact history and clipped at zero; it drifts from the total form by O(dt).
 struct HertzNormal {
   double effective_modulus_Pa;
-  bool incremental = false;
 
+  /// The force at overlap_m (the history is not needed: the arguments keep one signature for all models).
+  NormalElastic elastic(double effective_radius_m, double overlap_m, double&, double&) const {
+    const double stiffness = stiffness_N_per_m(effective_radius_m, overlap_m);
+    const double force = stiffness * overlap_m * (2.0 / 3.0);
+    return {force, stiffness, 0.4 * force * overlap_m};
+  }
   NormalElastic elastic(const ContactKinematics& c, ContactHistory& h) const {
-    const double sqrt_r_delta = std::sqrt(c.effective_radius_m * c.overlap_m);
-    const double stiffness = 2.0 * effective_modulus_Pa * sqrt_r_delta;
-    const double total = stiffness * c.overlap_m * (2.0 / 3.0);
-    const double energy = 0.4 * total * c.overlap_m;
-    if (!incremental) return {total, stiffness, energy};
-    const double force = std::max(0.0, h.normal_force_N + stiffness * (c.overlap_m - h.overlap_m));
-    h.normal_force_N = force;
-    h.overlap_m = c.overlap_m;
-    return {force, stiffness, energy};
+    return elastic(c.effective_radius_m, c.overlap_m, h.normal_force_N, h.overlap_m);
   }
   double stiffness_N_per_m(double effective_radius_m, double overlap_m) const {
     return 2.0 * effective_modulus_Pa * std::sqrt(effective_radius_m * overlap_m);
+  }
+};
+
+/// Incremental Hertz (the source study): F_{n+1} = F_n + k_n(delta_{n+1}) (delta_{n+1} - delta_n),
+/// kept in the contact history and clipped at zero; it drifts from the total form by O(dt). The
+/// stored energy is the total form's. A type of its own, not a flag: a run-time branch in the law's
+/// loop would stop it from vectorising.
+struct IncrementalHertzNormal {
+  HertzNormal hertz;
+
+  NormalElastic elastic(double effective_radius_m, double overlap_m, double& history_force_N,
+                        double& history_overlap_m) const {
+    const NormalElastic total = hertz.elastic(effective_radius_m, overlap_m, history_force_N, history_overlap_m);
+    const double force = std::max(0.0, history_force_N + total.stiffness_N_per_m * (overlap_m - history_overlap_m));
+    history_force_N = force;
+    history_overlap_m = overlap_m;
+    return {force, total.stiffness_N_per_m, total.energy_J};
+  }
+  double stiffness_N_per_m(double effective_radius_m, double overlap_m) const {
+    return hertz.stiffness_N_per_m(effective_radius_m, overlap_m);
   }
 };
 
@@ -41,9 +56,8 @@ struct HertzNormal {
 struct LinearNormal {
   double stiffness_N_per_m_;
 
-  NormalElastic elastic(const ContactKinematics& c, ContactHistory&) const {
-    return {stiffness_N_per_m_ * c.overlap_m, stiffness_N_per_m_,
-            0.5 * stiffness_N_per_m_ * c.overlap_m * c.overlap_m};
+  NormalElastic elastic(double, double overlap_m, double&, double&) const {
+    return {stiffness_N_per_m_ * overlap_m, stiffness_N_per_m_, 0.5 * stiffness_N_per_m_ * overlap_m * overlap_m};
   }
   double stiffness_N_per_m(double, double) const { return stiffness_N_per_m_; }
 };

@@ -1,56 +1,95 @@
 #pragma once
 // The built-in law: an elastic normal force with a viscous dashpot, and optionally a tangential
 // spring-dashpot with a Coulomb slider. Composed from small parts; one instantiation per
-// (normal, tangential) pair, chosen once when the interaction is built.
+// (normal, tangential) pair, chosen once when the interaction is built. Its loop runs over the
+// batch's arrays in plain doubles, so the compiler evaluates several contacts per instruction.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include "dem/contact/contact_law.h"
 #include "dem/contact/dashpot.h"
 #include "dem/contact/normal_force.h"
 #include "dem/contact/tangential_spring.h"
 #include "dem/contact/tangential_stiffness.h"
+#include "dem/core/independent_iterations.h"
+#include "dem/core/plain_vec3.h"
 
 namespace dem {
 
 template <class Normal, class Tangential>
-class SpringDashpotLaw : public ContactLawBase<SpringDashpotLaw<Normal, Tangential>> {
+class SpringDashpotLaw final : public ContactLaw {
  public:
   SpringDashpotLaw(Normal normal, Tangential tangential, DashpotPair dashpots, double friction)
       : normal_(normal), tangential_(tangential), dashpots_(dashpots), friction_(friction) {
     if constexpr (requires { tangential_.root_ratio(); }) root_ratio_ = tangential_.root_ratio();
   }
 
-  ContactResult evaluate_contact(const ContactKinematics& c, ContactHistory& h) const {
-    ContactResult r;
-    const NormalElastic elastic = normal_.elastic(c, h);
-    const double root_mass_stiffness = std::sqrt(c.effective_mass_kg * elastic.stiffness_N_per_m);
-    const double c_n = dashpots_.normal.from_root(root_mass_stiffness);
-    r.normal_force_N = elastic.force_N + c_n * c.overlap_rate_m_per_s;
-    r.normal_damping_power_W = c_n * c.overlap_rate_m_per_s * c.overlap_rate_m_per_s;
-    r.elastic_energy_J = elastic.energy_J;
-    if constexpr (Tangential::active) {
-      const double k_t = tangential_.stiffness(c, elastic.stiffness_N_per_m);
-      const Vec3& v_t = c.tangential_velocity_m_per_s;
-      Vec3& spring = h.tangential_displacement_m;
-      tangential_spring::rotate_into_tangent_plane(spring, c.normal);
-      tangential_spring::integrate(spring, v_t, c.time_step_s);
-      // A constant stiffness ratio saves a square root per contact.
-      double c_t;
-      if constexpr (requires { tangential_.root_ratio(); })
-        c_t = dashpots_.tangential.from_root(root_ratio_ * root_mass_stiffness);
-      else
-        c_t = dashpots_.tangential.coefficient(c.effective_mass_kg, k_t);
-      r.tangential_force_N = -k_t * spring - c_t * v_t;
-      const double limit = friction_ * std::max(r.normal_force_N, 0.0);
-      r.sliding = tangential_spring::cap_at_coulomb_limit(r.tangential_force_N, spring, k_t, limit);
-      if (r.sliding)
-        r.friction_power_W = -r.tangential_force_N.dot(v_t);
-      else
-        r.tangential_damping_power_W = c_t * v_t.squaredNorm();
-      r.elastic_energy_J += 0.5 * k_t * spring.squaredNorm();
+  void evaluate(ContactBatch& b) const override {
+    using F = ContactField;
+    const std::size_t n = b.size();
+    const double dt = b.time_step_s;
+    const double *nx = b[F::normal_x], *ny = b[F::normal_y], *nz = b[F::normal_z];
+    const double *overlap = b[F::overlap_m], *rate = b[F::overlap_rate_m_per_s];
+    const double *vx = b[F::tangential_velocity_x], *vy = b[F::tangential_velocity_y],
+                 *vz = b[F::tangential_velocity_z];
+    const double *radius = b[F::effective_radius_m], *mass = b[F::effective_mass_kg];
+    double *sx = b[F::spring_x], *sy = b[F::spring_y], *sz = b[F::spring_z];
+    double *history_force = b[F::history_normal_force_N], *history_overlap = b[F::history_overlap_m];
+    double *normal_force = b[F::normal_force_N], *fx = b[F::tangential_force_x], *fy = b[F::tangential_force_y],
+           *fz = b[F::tangential_force_z];
+    double *tx = b[F::extra_torque_x], *ty = b[F::extra_torque_y], *tz = b[F::extra_torque_z];
+    double *energy = b[F::elastic_energy_J], *normal_damping = b[F::normal_damping_power_W],
+           *tangential_damping = b[F::tangential_damping_power_W], *friction = b[F::friction_power_W],
+           *sliding = b[F::sliding];
+    // Local copies: the loop then reads the law's parameters from registers, not through `this`.
+    const Normal normal_part = normal_;
+    const Tangential tangential_part = tangential_;
+    const DashpotPair dashpots = dashpots_;
+    const double mu = friction_, root_ratio = root_ratio_;
+    DEM_INDEPENDENT_ITERATIONS
+    for (std::size_t k = 0; k < n; ++k) {
+      const NormalElastic elastic = normal_part.elastic(radius[k], overlap[k], history_force[k], history_overlap[k]);
+      const double root_mass_stiffness = std::sqrt(mass[k] * elastic.stiffness_N_per_m);
+      const double c_n = dashpots.normal.from_root(root_mass_stiffness);
+      const double f_n = elastic.force_N + c_n * rate[k];
+      normal_force[k] = f_n;
+      normal_damping[k] = c_n * rate[k] * rate[k];
+      double stored = elastic.energy_J;
+      PlainVec3 f_t{0.0, 0.0, 0.0};
+      double damping_t = 0.0, slip_power = 0.0;
+      bool slides = false;
+      if constexpr (Tangential::active) {
+        const double k_t = tangential_part.stiffness(radius[k], overlap[k], elastic.stiffness_N_per_m);
+        const PlainVec3 normal{nx[k], ny[k], nz[k]};
+        const PlainVec3 v_t{vx[k], vy[k], vz[k]};
+        PlainVec3 spring{sx[k], sy[k], sz[k]};
+        tangential_spring::rotate_into_tangent_plane(spring, normal);
+        tangential_spring::integrate(spring, v_t, dt);
+        // A constant stiffness ratio saves a square root per contact.
+        double c_t;
+        if constexpr (requires { tangential_part.root_ratio(); })
+          c_t = dashpots.tangential.from_root(root_ratio * root_mass_stiffness);
+        else
+          c_t = dashpots.tangential.coefficient(mass[k], k_t);
+        f_t = spring * -k_t - v_t * c_t;
+        slides = tangential_spring::cap_at_coulomb_limit(f_t, spring, k_t, mu * std::max(f_n, 0.0));
+        slip_power = slides ? -f_t.dot(v_t) : 0.0;
+        damping_t = slides ? 0.0 : c_t * v_t.squaredNorm();
+        stored += 0.5 * k_t * spring.squaredNorm();
+        sx[k] = spring.x;
+        sy[k] = spring.y;
+        sz[k] = spring.z;
+      }
+      fx[k] = f_t.x;
+      fy[k] = f_t.y;
+      fz[k] = f_t.z;
+      tx[k] = ty[k] = tz[k] = 0.0;
+      energy[k] = stored;
+      tangential_damping[k] = damping_t;
+      friction[k] = slip_power;
+      sliding[k] = slides ? 1.0 : 0.0;
     }
-    return r;
   }
 
   double stiffness_N_per_m(double effective_radius_m, double overlap_m) const override {

@@ -1,15 +1,16 @@
 #pragma once
 // The tangential spring with a Coulomb slider, in three named steps (Cundall & Strack 1979;
-// the rotation as in LAMMPS pair granular / Luding 2008, sec. 2.3).
+// the rotation as in LAMMPS pair granular / Luding 2008, sec. 2.3). Written without branches
+// that the compiler cannot turn into selects, so a loop over contacts vectorises.
 #include <cmath>
 
-#include "dem/core/vector.h"
+#include "dem/core/plain_vec3.h"
 
 namespace dem::tangential_spring {
 
 /// Step 1: project the accumulated displacement onto the current tangent plane, keeping its length,
 /// so the spring follows the rotating contact frame.
-inline void rotate_into_tangent_plane(Vec3& displacement_m, const Vec3& normal) {
+inline void rotate_into_tangent_plane(PlainVec3& displacement_m, const PlainVec3& normal) {
   const double length2 = displacement_m.squaredNorm();
   displacement_m -= normal * normal.dot(displacement_m);
   const double projected2 = displacement_m.squaredNorm();
@@ -18,28 +19,30 @@ inline void rotate_into_tangent_plane(Vec3& displacement_m, const Vec3& normal) 
 }
 
 /// Step 2: integrate the tangential relative velocity over the step.
-inline void integrate(Vec3& displacement_m, const Vec3& tangential_velocity_m_per_s, double dt_s) {
+inline void integrate(PlainVec3& displacement_m, const PlainVec3& tangential_velocity_m_per_s, double dt_s) {
   displacement_m += tangential_velocity_m_per_s * dt_s;
 }
 
 /// Step 3: cap the trial force |F_t| <= mu F_n. While sliding the spring is truncated so that it
 /// alone carries the limit force and the dashpot force is zero (the study's rule).
 /// Returns true when the contact slides.
-inline bool cap_at_coulomb_limit(Vec3& force_N, Vec3& displacement_m, double stiffness_N_per_m,
+inline bool cap_at_coulomb_limit(PlainVec3& force_N, PlainVec3& displacement_m, double stiffness_N_per_m,
                                  double limit_N) {
-  // Squared magnitudes: a contact that sticks needs no square root.
+  // Squared magnitudes: the test needs no square root.
   const double magnitude2 = force_N.squaredNorm();
-  if (magnitude2 <= limit_N * limit_N) return false;
-  const double magnitude = std::sqrt(magnitude2);
-  if (stiffness_N_per_m > 0.0) {
-    // One division for both: s = -F_trial mu F_n / (|F_trial| k), F = -k s.
-    const double spring_scale = limit_N / (magnitude * stiffness_N_per_m);
-    displacement_m = force_N * -spring_scale;
-    force_N *= spring_scale * stiffness_N_per_m;
-  } else {
-    force_N *= limit_N / magnitude;
+  const bool slides = magnitude2 > limit_N * limit_N;
+  if (slides) {
+    const double magnitude = std::sqrt(magnitude2);
+    if (stiffness_N_per_m > 0.0) {
+      // One division for both: s = -F_trial mu F_n / (|F_trial| k), F = -k s.
+      const double spring_scale = limit_N / (magnitude * stiffness_N_per_m);
+      displacement_m = force_N * -spring_scale;
+      force_N *= spring_scale * stiffness_N_per_m;
+    } else {
+      force_N *= limit_N / magnitude;
+    }
   }
-  return true;
+  return slides;
 }
 
 }  // namespace dem::tangential_spring

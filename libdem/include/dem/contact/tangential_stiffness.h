@@ -1,22 +1,21 @@
 #pragma once
-// Tangential spring stiffness models.
+// Tangential spring stiffness models, each called as
+// stiffness(effective_radius_m, overlap_m, normal_stiffness_N_per_m).
 #include <cmath>
-
-#include "dem/contact/contact_state.h"
 
 namespace dem {
 
 /// No tangential force at all: the law skips the tangential update.
 struct NoTangential {
   static constexpr bool active = false;
-  double stiffness(const ContactKinematics&, double) const { return 0.0; }
+  double stiffness(double, double, double) const { return 0.0; }
 };
 
 /// k_t = ratio * k_n, with k_n the normal tangent stiffness (the study: ratio = 1/5).
 struct RatioTangential {
   static constexpr bool active = true;
   double ratio;
-  double stiffness(const ContactKinematics&, double normal_stiffness_N_per_m) const {
+  double stiffness(double, double, double normal_stiffness_N_per_m) const {
     return ratio * normal_stiffness_N_per_m;
   }
   /// sqrt(k_t / k_n): the law takes the tangential dashpot's sqrt(m* k_t) from the normal one's.
@@ -27,8 +26,8 @@ struct RatioTangential {
 struct MindlinTangential {
   static constexpr bool active = true;
   double effective_shear_modulus_Pa;
-  double stiffness(const ContactKinematics& c, double) const {
-    return 8.0 * effective_shear_modulus_Pa * std::sqrt(c.effective_radius_m * c.overlap_m);
+  double stiffness(double effective_radius_m, double overlap_m, double) const {
+    return 8.0 * effective_shear_modulus_Pa * std::sqrt(effective_radius_m * overlap_m);
   }
 };
 

@@ -93,8 +93,10 @@ class Simulation {
   /// touching contact of the last force evaluation.
   template <class F>
   void for_each_contact(F&& f) const {
-    for (const Group& g : groups_)
-      for (std::size_t k = 0; k < g.refs.size(); ++k) f(g.refs[k], g.batch.kinematics[k], g.batch.result[k]);
+    for (const Group& g : groups_) {
+      const ContactColumns columns = g.batch.columns();
+      for (std::size_t k = 0; k < g.refs.size(); ++k) f(g.refs[k], columns.kinematics(k), columns.result(k));
+    }
   }
 
   /// Kinetic energy (translation + rotation) of the integrated particles.
@@ -111,6 +113,9 @@ class Simulation {
   struct Group {
     ContactBatch batch;
     std::vector<ContactRef> refs;
+    /// Where each contact's history lives between steps (the neighbour list's candidate): the
+    /// batch holds a copy for the law, written back after it.
+    std::vector<ContactHistory*> history_home;
     /// Empties the group for a new step, its capacity fitted to the contacts of the last one.
     void restart();
   };

@@ -1,0 +1,177 @@
+// The built-in law evaluates a batch in one vectorised loop (several contacts per instruction,
+// a scalar remainder). Every contact of a large batch, sticking and sliding ones side by side in
+// the same SIMD registers, must get what the law's equations give it alone, written here from the
+// formulas without libdem's contact code:
+//   k_n = 2 E* sqrt(R* delta), F_total = 4/3 E* sqrt(R*) delta^1.5      (Hertz; Johnson 1985, 4.23)
+//   F_el = F_total, or max(0, F_el,prev + k_n (delta - delta_prev))     (incremental)
+//   k_t = ratio k_n, or 8 G* sqrt(R* delta)                             (Mindlin)
+//   eta = 2 sqrt(m* k) for both directions (the "study" damping rule),  F_n = F_el + eta_n d(delta)/dt
+//   xi turned into the tangent plane keeping its length, xi += v_t dt, F_t = -k_t xi - eta_t v_t;
+//   if |F_t| > mu F_n: F_t scaled to mu F_n and xi = -F_t / k_t.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "dem/contact/contact_law_registry.h"
+#include "dem/particles/material.h"
+
+using namespace dem;
+
+namespace {
+constexpr double dt = 2e-6, mu = 0.3;
+
+struct Case {
+  const char* name;
+  NormalModel normal;
+  bool incremental;
+  TangentialModel tangential;
+};
+
+ContactLawSpec spec_for(const Case& c, const Material& m) {
+  ContactLawSpec s;
+  s.material_a = s.material_b = m;
+  s.normal.model = c.normal;
+  s.normal.stiffness_N_per_m = 2.0e5;
+  s.normal.incremental = c.incremental;
+  s.tangential.model = c.tangential;
+  s.tangential.stiffness_ratio = 0.2;
+  s.damping.rule = DampingRule::study;
+  s.friction_coefficient = c.tangential == TangentialModel::none ? 0.0 : mu;
+  return s;
+}
+
+/// One contact by the equations of the file comment.
+ContactResult reference(const Case& c, const Material& m, const ContactKinematics& k, ContactHistory& h) {
+  const double e_star = m.youngs_modulus_Pa / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
+  const double g_star = m.shear_modulus_Pa() / (2.0 * (2.0 - m.poisson_ratio));
+  const double delta = k.overlap_m, r = k.effective_radius_m;
+  const bool hertz = c.normal == NormalModel::hertz;
+  const double k_n = hertz ? 2.0 * e_star * std::sqrt(r * delta) : 2.0e5;
+  const double total = hertz ? 4.0 / 3.0 * e_star * std::sqrt(r) * std::pow(delta, 1.5) : 2.0e5 * delta;
+  double elastic = total;
+  if (c.incremental) {
+    elastic = std::max(0.0, h.normal_force_N + k_n * (delta - h.overlap_m));
+    h.normal_force_N = elastic;
+    h.overlap_m = delta;
+  }
+  ContactResult out;
+  const double eta_n = 2.0 * std::sqrt(k.effective_mass_kg * k_n);
+  out.normal_force_N = elastic + eta_n * k.overlap_rate_m_per_s;
+  out.normal_damping_power_W = eta_n * k.overlap_rate_m_per_s * k.overlap_rate_m_per_s;
+  out.elastic_energy_J = hertz ? 0.4 * total * delta : 0.5 * k_n * delta * delta;
+  if (c.tangential == TangentialModel::none) return out;
+  const double k_t = c.tangential == TangentialModel::mindlin ? 8.0 * g_star * std::sqrt(r * delta) : 0.2 * k_n;
+  const double eta_t = 2.0 * std::sqrt(k.effective_mass_kg * k_t);
+  Vec3& xi = h.tangential_displacement_m;
+  const double length = xi.norm();
+  xi -= k.normal * k.normal.dot(xi);
+  if (xi.norm() > 0.0) xi *= length / xi.norm();
+  const Vec3& v_t = k.tangential_velocity_m_per_s;
+  xi += v_t * k.time_step_s;
+  out.tangential_force_N = -k_t * xi - eta_t * v_t;
+  const double limit = mu * std::max(out.normal_force_N, 0.0);
+  out.sliding = out.tangential_force_N.norm() > limit;
+  if (out.sliding) {
+    out.tangential_force_N *= limit / out.tangential_force_N.norm();
+    xi = -out.tangential_force_N / k_t;
+    out.friction_power_W = -out.tangential_force_N.dot(v_t);
+  } else {
+    out.tangential_damping_power_W = eta_t * v_t.squaredNorm();
+  }
+  out.elastic_energy_J += 0.5 * k_t * xi.squaredNorm();
+  return out;
+}
+
+/// Random contacts of 3 mm alumina balls: overlaps of 0.01-10 um, springs and speeds at which
+/// some contacts slide and others stick.
+void fill(ContactBatch& batch, std::size_t n, double spring_scale, double e_star, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), fraction(0.0, 1.0);
+  batch.clear();
+  batch.time_step_s = dt;
+  for (std::size_t c = 0; c < n; ++c) {
+    ContactKinematics k;
+    k.normal = Vec3(unit(rng), unit(rng), unit(rng)).normalized();
+    k.overlap_m = 1e-8 * std::pow(1e3, fraction(rng));
+    // Speeds at which the dashpots and the springs are of the size of the Coulomb limit (F_n
+    // grows as delta^1.5, the dashpots as delta^0.25).
+    const double speed = 0.01 * std::pow(k.overlap_m / 1e-6, 1.25);
+    k.overlap_rate_m_per_s = speed * unit(rng);
+    const Vec3 v = speed * Vec3(unit(rng), unit(rng), unit(rng));
+    k.tangential_velocity_m_per_s = v - k.normal * k.normal.dot(v);
+    k.effective_radius_m = 0.75e-3;
+    k.effective_mass_kg = 2.5e-5 * (0.5 + fraction(rng));
+    k.time_step_s = dt;
+    ContactHistory h;
+    // |k_t xi| = mu F_total at xi = delta for k_t = k_n/5 and mu = 0.3.
+    h.tangential_displacement_m =
+        spring_scale * k.overlap_m * fraction(rng) * Vec3(unit(rng), unit(rng), unit(rng)).normalized();
+    h.normal_force_N = 4.0 / 3.0 * e_star * std::sqrt(k.effective_radius_m) * std::pow(k.overlap_m, 1.5) *
+                       (0.8 + 0.4 * fraction(rng));
+    h.overlap_m = k.overlap_m * (0.9 + 0.2 * fraction(rng));
+    batch.append(k, h);
+  }
+}
+
+double relative_difference(double a, double b) {
+  const double scale = std::max(std::abs(a), std::abs(b));
+  return scale == 0.0 ? 0.0 : std::abs(a - b) / scale;
+}
+double relative_difference(const Vec3& a, const Vec3& b) {
+  const double scale = std::max(a.norm(), b.norm());
+  return scale == 0.0 ? 0.0 : (a - b).norm() / scale;
+}
+}  // namespace
+
+TEST_CASE("Built-in law: each contact of a vectorised batch gets what its equations give it alone",
+          "[contact]") {
+  const Material alumina{"alumina", 3600.0, 2.0e9, 0.25};
+  const Case cases[] = {{"Hertz, k_t = k_n/5", NormalModel::hertz, false, TangentialModel::linear_ratio},
+                        {"incremental Hertz, k_t = k_n/5", NormalModel::hertz, true, TangentialModel::linear_ratio},
+                        {"Hertz, Mindlin", NormalModel::hertz, false, TangentialModel::mindlin},
+                        {"linear, k_t = k_n/5", NormalModel::linear, false, TangentialModel::linear_ratio},
+                        {"Hertz, frictionless", NormalModel::hertz, false, TangentialModel::none}};
+  std::mt19937 rng(12345);
+  for (const Case& c : cases)
+    // 1 and 7 contacts run only the scalar remainder; 203 = 25 x 8 + 3 fills AVX-512 registers too.
+    for (std::size_t n : {1u, 7u, 203u}) {
+      const auto law = ContactLawRegistry::global().create(spec_for(c, alumina));
+      ContactBatch batch;
+      // Springs of up to 2 delta (k_t = k_n/5) or 0.3 delta (Mindlin's k_t is 0.86 k_n here):
+      // about half of the contacts slide.
+      const double spring_scale = c.tangential == TangentialModel::mindlin ? 0.3 : 2.0;
+      fill(batch, n, spring_scale, effective_youngs_modulus_Pa(alumina, alumina), rng);
+      std::vector<ContactHistory> histories(n);
+      for (std::size_t k = 0; k < n; ++k) histories[k] = batch.history(k);
+      double worst = 0.0;
+      std::size_t sliding = 0;
+      // Two passes: the second starts from the histories the first wrote.
+      for (int pass = 0; pass < 2; ++pass) {
+        law->evaluate(batch);
+        for (std::size_t k = 0; k < n; ++k) {
+          const ContactResult expected = reference(c, alumina, batch.kinematics(k), histories[k]);
+          const ContactResult got = batch.result(k);
+          const ContactHistory kept = batch.history(k);
+          CHECK(got.sliding == expected.sliding);
+          sliding += got.sliding;
+          worst = std::max({worst, relative_difference(got.normal_force_N, expected.normal_force_N),
+                            relative_difference(got.tangential_force_N, expected.tangential_force_N),
+                            relative_difference(got.elastic_energy_J, expected.elastic_energy_J),
+                            relative_difference(got.normal_damping_power_W, expected.normal_damping_power_W),
+                            relative_difference(got.tangential_damping_power_W, expected.tangential_damping_power_W),
+                            relative_difference(got.friction_power_W, expected.friction_power_W),
+                            relative_difference(kept.tangential_displacement_m, histories[k].tangential_displacement_m),
+                            relative_difference(kept.normal_force_N, histories[k].normal_force_N)});
+          CHECK(got.extra_torque_on_i_N_m == Vec3::Zero());
+        }
+      }
+      INFO(c.name << ", " << n << " contacts: " << sliding << " of " << 2 * n
+                  << " evaluations sliding; worst relative difference " << worst);
+      CHECK(worst < 1e-12);
+      if (n == 203 && c.tangential != TangentialModel::none) {
+        CHECK(sliding > 40);         // both branches of the slider in the vector loop
+        CHECK(sliding < 2 * n - 40);
+      }
+    }
+}
