@@ -16,6 +16,7 @@
 
 #include "dem/contact/contact_law_registry.h"
 #include "dem/particles/material.h"
+#include "dem/simulation/simulation.h"
 
 using namespace dem;
 
@@ -114,6 +115,18 @@ void fill(ContactBatch& batch, std::size_t n, double spring_scale, double e_star
   }
 }
 
+/// A user law with a rolling-resistance-like torque and no force: extra torque on i = -c (w_i - w_j).
+class SpinDashpotLaw final : public ContactLawBase<SpinDashpotLaw> {
+ public:
+  static constexpr double coefficient_N_m_s = 2e-6;
+  ContactResult evaluate_contact(const ContactKinematics& c, ContactHistory&) const {
+    ContactResult r;
+    r.extra_torque_on_i_N_m = -coefficient_N_m_s * c.relative_angular_velocity_rad_per_s;
+    return r;
+  }
+  double stiffness_N_per_m(double, double) const override { return 1.0; }
+};
+
 double relative_difference(double a, double b) {
   const double scale = std::max(std::abs(a), std::abs(b));
   return scale == 0.0 ? 0.0 : std::abs(a - b) / scale;
@@ -174,4 +187,46 @@ TEST_CASE("Built-in law: each contact of a vectorised batch gets what its equati
         CHECK(sliding < 2 * n - 40);
       }
     }
+}
+
+TEST_CASE("Contact batch: the relative rotation arrays are held only for laws that use them", "[contact]") {
+  const Material alumina{"alumina", 3600.0, 2.0e9, 0.25};
+  ContactLawSpec spec = spec_for({"Hertz, k_t = k_n/5", NormalModel::hertz, false, TangentialModel::linear_ratio}, alumina);
+  CHECK_FALSE(ContactLawRegistry::global().create(spec)->uses_relative_rotation());
+  CHECK(SpinDashpotLaw{}.uses_relative_rotation());
+
+  // Two touching balls, one spinning: the user law's extra torque reaches both, opposite.
+  auto sim = std::make_unique<Simulation>(SimulationSettings{dt, Integrator::forward_euler, Vec3::Zero(), 1e-4});
+  const int m = sim->interactions().add_material(alumina);
+  sim->interactions().set(m, m, std::make_unique<SpinDashpotLaw>(), spec);
+  const double radius = 1.5e-3;
+  sim->particles().add({0, m, radius, alumina.density_kg_per_m3, {0, 0, 0}, {0, 0, 0}, {0, 0, 30}});
+  sim->particles().add({1, m, radius, alumina.density_kg_per_m3, {2 * radius - 1e-6, 0, 0}, {0, 0, 0}, {0, 5, 10}});
+  sim->step();
+  const Vec3 expected = -SpinDashpotLaw::coefficient_N_m_s * Vec3(0, -5, 20);
+  const ParticleStore& p = sim->particles();
+  CHECK((p.torque_N_m[p.index_of(0)] - expected).norm() < 1e-15 * expected.norm());
+  CHECK((p.torque_N_m[p.index_of(1)] + expected).norm() < 1e-15 * expected.norm());
+  std::size_t contacts = 0;
+  sim->for_each_contact([&](const ContactRef&, const ContactKinematics& k, const ContactResult& r) {
+    ++contacts;
+    CHECK(k.relative_angular_velocity_rad_per_s == Vec3(0, -5, 20));
+    CHECK(r.extra_torque_on_i_N_m == expected);
+  });
+  CHECK(contacts == 1);
+
+  // Without them a batch takes 24 arrays instead of 30, and a copy keeps its contacts.
+  ContactBatch batch;
+  batch.set_relative_rotation(false);
+  std::mt19937 rng(7);
+  fill(batch, 40, 2.0, effective_youngs_modulus_Pa(alumina, alumina), rng);
+  ContactBatch full;
+  fill(full, 40, 2.0, effective_youngs_modulus_Pa(alumina, alumina), rng);
+  CHECK(batch.memory_bytes() * 30 == full.memory_bytes() * 24);
+  const ContactBatch copy = batch;
+  for (std::size_t k = 0; k < batch.size(); ++k) {
+    CHECK(copy.kinematics(k).overlap_m == batch.kinematics(k).overlap_m);
+    CHECK(copy.history(k).tangential_displacement_m == batch.history(k).tangential_displacement_m);
+    CHECK(copy.kinematics(k).relative_angular_velocity_rad_per_s == Vec3::Zero());
+  }
 }

@@ -4,10 +4,12 @@
 
 namespace dem {
 
-ContactBatch::ContactBatch(const ContactBatch& other) : time_step_s(other.time_step_s) {
+ContactBatch::ContactBatch(const ContactBatch& other)
+    : time_step_s(other.time_step_s), relative_rotation_(other.relative_rotation_) {
   reserve(other.size_);
+  const ContactColumns from = other.columns(), to = columns();
   for (std::size_t f = 0; f < field_count; ++f)
-    std::copy_n(other[F(f)], other.size_, (*this)[F(f)]);
+    if (from.start[f]) std::copy_n(from.start[f], other.size_, to.start[f]);
   size_ = other.size_;
 }
 
@@ -18,8 +20,9 @@ ContactBatch& ContactBatch::operator=(const ContactBatch& other) {
 
 void ContactBatch::reserve(std::size_t contacts) {
   if (contacts <= capacity_) return;
-  std::unique_ptr<double[]> grown(new double[contacts * field_count]);
-  for (std::size_t f = 0; f < field_count; ++f)
+  const std::size_t fields = held_fields();
+  std::unique_ptr<double[]> grown(new double[contacts * fields]);
+  for (std::size_t f = 0; f < fields; ++f)
     std::copy_n(data_.get() + f * capacity_, size_, grown.get() + f * contacts);
   data_ = std::move(grown);
   capacity_ = contacts;
@@ -33,9 +36,17 @@ void ContactBatch::clear_and_fit(std::size_t contacts) {
   reserve(contacts);
 }
 
+void ContactBatch::set_relative_rotation(bool held) {
+  if (held == relative_rotation_) return;
+  relative_rotation_ = held;
+  size_ = capacity_ = 0;
+  data_.reset();
+}
+
 void ContactBatch::clear_results() {
+  const ContactColumns c = columns();
   for (std::size_t f = static_cast<std::size_t>(F::normal_force_N); f < field_count; ++f)
-    std::fill_n((*this)[F(f)], size_, 0.0);
+    if (c.start[f]) std::fill_n(c.start[f], size_, 0.0);
 }
 
 }  // namespace dem

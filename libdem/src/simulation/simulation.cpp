@@ -321,7 +321,9 @@ void Simulation::compute_forces(ThenMove then) {
   }
   plan_work();
   groups_.resize(items_.size() * interactions);
-  for (Group& g : groups_) {
+  for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
+    Group& g = groups_[gi];
+    g.batch.set_relative_rotation(interactions_.law(static_cast<int>(gi % interactions)).uses_relative_rotation());
     g.restart();
     g.batch.time_step_s = settings_.time_step_s;
   }
@@ -558,7 +560,8 @@ void Simulation::add_loads(const Group& group, ForceShare& share) const {
     if (!has_torque_) continue;
     // The force acts at the contact point: torque = lever x F with lever = -lever_i n on i.
     const Vec3 n_cross_ft = normal.cross(tangential);
-    const Vec3 extra(b[F::extra_torque_x][k], b[F::extra_torque_y][k], b[F::extra_torque_z][k]);
+    const Vec3 extra = b[F::extra_torque_x] ? Vec3(b[F::extra_torque_x][k], b[F::extra_torque_y][k], b[F::extra_torque_z][k])
+                                            : Vec3::Zero();
     torque[ref.i - first] += -ref.lever_i_m * n_cross_ft + extra;
     if (pair) torque[ref.j - first] += -ref.lever_j_m * n_cross_ft - extra;
   }

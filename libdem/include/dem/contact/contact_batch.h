@@ -25,9 +25,17 @@ enum class ContactField : std::size_t {
   count
 };
 
+/// Whether a batch holds the relative angular velocity and the extra torque (six arrays, 48 B per
+/// contact): only for laws that read the one or return the other (ContactLaw::uses_relative_rotation).
+inline bool is_relative_rotation_field(ContactField f) {
+  return (f >= ContactField::relative_angular_velocity_x && f <= ContactField::relative_angular_velocity_z) ||
+         (f >= ContactField::extra_torque_x && f <= ContactField::extra_torque_z);
+}
+
 /// The start of each array of a batch, copied by value into a law's loop: its pointers then stay
 /// in registers (stores into the arrays cannot change them), and whole contacts are read and
-/// written as the structs of contact_state.h.
+/// written as the structs of contact_state.h. An array the batch does not hold is null; it reads
+/// as zero.
 struct ContactColumns {
   using F = ContactField;
   double* start[static_cast<std::size_t>(F::count)];
@@ -62,6 +70,10 @@ class ContactBatch {
   /// Empties the batch and gives it room for `contacts`, reallocating only when it has less or
   /// more than 1.25 times as much.
   void clear_and_fit(std::size_t contacts);
+  /// With false, the batch holds no relative angular velocity and no extra torque (they read as
+  /// zero). Changing it empties the batch.
+  void set_relative_rotation(bool held);
+  bool holds_relative_rotation() const { return relative_rotation_; }
   /// Adds a contact (kinematics and the history it starts from; time_step_s is the batch's).
   void append(const ContactKinematics& kinematics, const ContactHistory& history) {
     if (size_ == capacity_) reserve(capacity_ == 0 ? 16 : 2 * capacity_);
@@ -71,8 +83,8 @@ class ContactBatch {
     ++size_;
   }
 
-  double* operator[](F f) { return data_.get() + static_cast<std::size_t>(f) * capacity_; }
-  const double* operator[](F f) const { return data_.get() + static_cast<std::size_t>(f) * capacity_; }
+  /// The array of field f (null when the batch does not hold it).
+  double* operator[](F f) const { return columns()[f]; }
   ContactColumns columns() const;
 
   ContactKinematics kinematics(std::size_t k) const { return columns().kinematics(k); }
@@ -81,16 +93,21 @@ class ContactBatch {
   /// Zero results for every contact (a law that threw leaves its batch so).
   void clear_results();
 
-  std::size_t memory_bytes() const { return capacity_ * field_count * sizeof(double); }
+  std::size_t memory_bytes() const { return capacity_ * held_fields() * sizeof(double); }
 
  private:
-  std::unique_ptr<double[]> data_;  ///< field f of contact k at f * capacity_ + k
+  std::size_t held_fields() const { return relative_rotation_ ? field_count : field_count - 6; }
+
+  std::unique_ptr<double[]> data_;  ///< the held fields in order, each over capacity_ contacts
   std::size_t size_ = 0, capacity_ = 0;
+  bool relative_rotation_ = true;
 };
 
 inline ContactColumns ContactBatch::columns() const {
   ContactColumns c;
-  for (std::size_t f = 0; f < field_count; ++f) c.start[f] = data_.get() + f * capacity_;
+  std::size_t slot = 0;
+  for (std::size_t f = 0; f < field_count; ++f)
+    c.start[f] = !relative_rotation_ && is_relative_rotation_field(F(f)) ? nullptr : data_.get() + slot++ * capacity_;
   c.time_step_s = time_step_s;
   return c;
 }
@@ -103,9 +120,10 @@ inline ContactKinematics ContactColumns::kinematics(std::size_t k) const {
   c.overlap_rate_m_per_s = b[F::overlap_rate_m_per_s][k];
   c.tangential_velocity_m_per_s =
       Vec3(b[F::tangential_velocity_x][k], b[F::tangential_velocity_y][k], b[F::tangential_velocity_z][k]);
-  c.relative_angular_velocity_rad_per_s = Vec3(b[F::relative_angular_velocity_x][k],
-                                               b[F::relative_angular_velocity_y][k],
-                                               b[F::relative_angular_velocity_z][k]);
+  if (b[F::relative_angular_velocity_x])
+    c.relative_angular_velocity_rad_per_s = Vec3(b[F::relative_angular_velocity_x][k],
+                                                 b[F::relative_angular_velocity_y][k],
+                                                 b[F::relative_angular_velocity_z][k]);
   c.effective_radius_m = b[F::effective_radius_m][k];
   c.effective_mass_kg = b[F::effective_mass_kg][k];
   c.time_step_s = time_step_s;
@@ -126,7 +144,8 @@ inline ContactResult ContactColumns::result(std::size_t k) const {
   ContactResult r;
   r.normal_force_N = b[F::normal_force_N][k];
   r.tangential_force_N = Vec3(b[F::tangential_force_x][k], b[F::tangential_force_y][k], b[F::tangential_force_z][k]);
-  r.extra_torque_on_i_N_m = Vec3(b[F::extra_torque_x][k], b[F::extra_torque_y][k], b[F::extra_torque_z][k]);
+  if (b[F::extra_torque_x])
+    r.extra_torque_on_i_N_m = Vec3(b[F::extra_torque_x][k], b[F::extra_torque_y][k], b[F::extra_torque_z][k]);
   r.elastic_energy_J = b[F::elastic_energy_J][k];
   r.normal_damping_power_W = b[F::normal_damping_power_W][k];
   r.tangential_damping_power_W = b[F::tangential_damping_power_W][k];
@@ -145,9 +164,11 @@ inline void ContactColumns::set_kinematics(std::size_t k, const ContactKinematic
   b[F::tangential_velocity_x][k] = c.tangential_velocity_m_per_s.x();
   b[F::tangential_velocity_y][k] = c.tangential_velocity_m_per_s.y();
   b[F::tangential_velocity_z][k] = c.tangential_velocity_m_per_s.z();
-  b[F::relative_angular_velocity_x][k] = c.relative_angular_velocity_rad_per_s.x();
-  b[F::relative_angular_velocity_y][k] = c.relative_angular_velocity_rad_per_s.y();
-  b[F::relative_angular_velocity_z][k] = c.relative_angular_velocity_rad_per_s.z();
+  if (b[F::relative_angular_velocity_x]) {
+    b[F::relative_angular_velocity_x][k] = c.relative_angular_velocity_rad_per_s.x();
+    b[F::relative_angular_velocity_y][k] = c.relative_angular_velocity_rad_per_s.y();
+    b[F::relative_angular_velocity_z][k] = c.relative_angular_velocity_rad_per_s.z();
+  }
   b[F::effective_radius_m][k] = c.effective_radius_m;
   b[F::effective_mass_kg][k] = c.effective_mass_kg;
 }
@@ -167,9 +188,11 @@ inline void ContactColumns::set_result(std::size_t k, const ContactResult& r) co
   b[F::tangential_force_x][k] = r.tangential_force_N.x();
   b[F::tangential_force_y][k] = r.tangential_force_N.y();
   b[F::tangential_force_z][k] = r.tangential_force_N.z();
-  b[F::extra_torque_x][k] = r.extra_torque_on_i_N_m.x();
-  b[F::extra_torque_y][k] = r.extra_torque_on_i_N_m.y();
-  b[F::extra_torque_z][k] = r.extra_torque_on_i_N_m.z();
+  if (b[F::extra_torque_x]) {
+    b[F::extra_torque_x][k] = r.extra_torque_on_i_N_m.x();
+    b[F::extra_torque_y][k] = r.extra_torque_on_i_N_m.y();
+    b[F::extra_torque_z][k] = r.extra_torque_on_i_N_m.z();
+  }
   b[F::elastic_energy_J][k] = r.elastic_energy_J;
   b[F::normal_damping_power_W][k] = r.normal_damping_power_W;
   b[F::tangential_damping_power_W][k] = r.tangential_damping_power_W;

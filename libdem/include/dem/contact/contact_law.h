@@ -19,6 +19,10 @@ class ContactLaw {
   /// Whether a contact can get a tangential force or an extra torque. A scene whose laws all
   /// return false skips the torque sums and the spin update.
   virtual bool produces_torque() const { return true; }
+  /// Whether the law reads the relative angular velocity or returns an extra torque (rolling or
+  /// twisting resistance). A law that does neither saves six arrays (48 B) per contact of its
+  /// batches; they then read as zero, in for_each_contact too.
+  virtual bool uses_relative_rotation() const { return true; }
   /// Largest contact stiffness the law reaches at the given overlap (N/m); for stability checks.
   virtual double stiffness_N_per_m(double effective_radius_m, double overlap_m) const = 0;
 };

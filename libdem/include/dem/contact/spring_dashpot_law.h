@@ -25,9 +25,10 @@ class SpringDashpotLaw final : public ContactLaw {
     if constexpr (requires { tangential_.root_ratio(); }) root_ratio_ = tangential_.root_ratio();
   }
 
-  void evaluate(ContactBatch& b) const override {
+  void evaluate(ContactBatch& batch) const override {
     using F = ContactField;
-    const std::size_t n = b.size();
+    const std::size_t n = batch.size();
+    const ContactColumns b = batch.columns();
     const double dt = b.time_step_s;
     const double *nx = b[F::normal_x], *ny = b[F::normal_y], *nz = b[F::normal_z];
     const double *overlap = b[F::overlap_m], *rate = b[F::overlap_rate_m_per_s];
@@ -38,7 +39,6 @@ class SpringDashpotLaw final : public ContactLaw {
     double *history_force = b[F::history_normal_force_N], *history_overlap = b[F::history_overlap_m];
     double *normal_force = b[F::normal_force_N], *fx = b[F::tangential_force_x], *fy = b[F::tangential_force_y],
            *fz = b[F::tangential_force_z];
-    double *tx = b[F::extra_torque_x], *ty = b[F::extra_torque_y], *tz = b[F::extra_torque_z];
     double *energy = b[F::elastic_energy_J], *normal_damping = b[F::normal_damping_power_W],
            *tangential_damping = b[F::tangential_damping_power_W], *friction = b[F::friction_power_W],
            *sliding = b[F::sliding];
@@ -84,18 +84,21 @@ class SpringDashpotLaw final : public ContactLaw {
       fx[k] = f_t.x;
       fy[k] = f_t.y;
       fz[k] = f_t.z;
-      tx[k] = ty[k] = tz[k] = 0.0;
       energy[k] = stored;
       tangential_damping[k] = damping_t;
       friction[k] = slip_power;
       sliding[k] = slides ? 1.0 : 0.0;
     }
+    // No extra torque; a batch built for a law that has one may still hold the arrays.
+    for (F f : {F::extra_torque_x, F::extra_torque_y, F::extra_torque_z})
+      if (b[f]) std::fill_n(b[f], n, 0.0);
   }
 
   double stiffness_N_per_m(double effective_radius_m, double overlap_m) const override {
     return normal_.stiffness_N_per_m(effective_radius_m, overlap_m);
   }
   bool produces_torque() const override { return Tangential::active; }
+  bool uses_relative_rotation() const override { return false; }
 
  private:
   Normal normal_;
