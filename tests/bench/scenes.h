@@ -79,7 +79,7 @@ inline ContactLawSpec law_spec(LawCase c) {
 /// The touching contacts of a simulation's last force evaluation, with fresh histories.
 inline ContactBatch frozen_batch(const Simulation& sim) {
   ContactBatch batch;
-  batch.time_step_s = sim.settings().time_step_s;
+  batch.set_time_step_s(sim.settings().time_step_s);
   sim.for_each_contact([&](const ContactRef&, const ContactKinematics& k, const ContactResult&) {
     batch.append(k, ContactHistory{});
   });

@@ -90,7 +90,7 @@ ContactResult reference(const Case& c, const Material& m, const ContactKinematic
 void fill(ContactBatch& batch, std::size_t n, double spring_scale, double e_star, std::mt19937& rng) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0), fraction(0.0, 1.0);
   batch.clear();
-  batch.time_step_s = dt;
+  batch.set_time_step_s(dt);
   for (std::size_t c = 0; c < n; ++c) {
     ContactKinematics k;
     k.normal = Vec3(unit(rng), unit(rng), unit(rng)).normalized();

@@ -4,18 +4,25 @@
 
 namespace dem {
 
-ContactBatch::ContactBatch(const ContactBatch& other)
-    : time_step_s(other.time_step_s), relative_rotation_(other.relative_rotation_) {
+ContactBatch::ContactBatch(const ContactBatch& other) : relative_rotation_(other.relative_rotation_) {
+  set_time_step_s(other.time_step_s());
   reserve(other.size_);
-  const ContactColumns from = other.columns(), to = columns();
+  point_columns();
   for (std::size_t f = 0; f < field_count; ++f)
-    if (from.start[f]) std::copy_n(from.start[f], other.size_, to.start[f]);
+    if (other.columns_.start[f]) std::copy_n(other.columns_.start[f], other.size_, columns_.start[f]);
   size_ = other.size_;
 }
 
 ContactBatch& ContactBatch::operator=(const ContactBatch& other) {
   if (this != &other) *this = ContactBatch(other);
   return *this;
+}
+
+void ContactBatch::point_columns() {
+  std::size_t slot = 0;
+  for (std::size_t f = 0; f < field_count; ++f)
+    columns_.start[f] = !relative_rotation_ && is_relative_rotation_field(F(f)) ? nullptr
+                                                                                : data_.get() + slot++ * capacity_;
 }
 
 void ContactBatch::reserve(std::size_t contacts) {
@@ -26,6 +33,7 @@ void ContactBatch::reserve(std::size_t contacts) {
     std::copy_n(data_.get() + f * capacity_, size_, grown.get() + f * contacts);
   data_ = std::move(grown);
   capacity_ = contacts;
+  point_columns();
 }
 
 void ContactBatch::clear_and_fit(std::size_t contacts) {
@@ -33,6 +41,7 @@ void ContactBatch::clear_and_fit(std::size_t contacts) {
   if (capacity_ >= contacts && 4 * capacity_ <= 5 * contacts) return;
   data_.reset();
   capacity_ = 0;
+  point_columns();
   reserve(contacts);
 }
 
@@ -41,12 +50,12 @@ void ContactBatch::set_relative_rotation(bool held) {
   relative_rotation_ = held;
   size_ = capacity_ = 0;
   data_.reset();
+  point_columns();
 }
 
 void ContactBatch::clear_results() {
-  const ContactColumns c = columns();
   for (std::size_t f = static_cast<std::size_t>(F::normal_force_N); f < field_count; ++f)
-    if (c.start[f]) std::fill_n(c.start[f], size_, 0.0);
+    if (columns_.start[f]) std::fill_n(columns_.start[f], size_, 0.0);
 }
 
 }  // namespace dem

@@ -325,7 +325,7 @@ void Simulation::compute_forces(ThenMove then) {
     Group& g = groups_[gi];
     g.batch.set_relative_rotation(interactions_.law(static_cast<int>(gi % interactions)).uses_relative_rotation());
     g.restart();
-    g.batch.time_step_s = settings_.time_step_s;
+    g.batch.set_time_step_s(settings_.time_step_s);
   }
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();

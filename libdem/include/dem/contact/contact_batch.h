@@ -61,7 +61,9 @@ class ContactBatch {
   ContactBatch(ContactBatch&&) noexcept = default;
   ContactBatch& operator=(ContactBatch&&) noexcept = default;
 
-  double time_step_s = 0.0;  ///< of every contact of the batch
+  /// Of every contact of the batch.
+  double time_step_s() const { return columns_.time_step_s; }
+  void set_time_step_s(double dt_s) { columns_.time_step_s = dt_s; }
 
   std::size_t size() const { return size_; }
   void clear() { size_ = 0; }
@@ -77,15 +79,15 @@ class ContactBatch {
   /// Adds a contact (kinematics and the history it starts from; time_step_s is the batch's).
   void append(const ContactKinematics& kinematics, const ContactHistory& history) {
     if (size_ == capacity_) reserve(capacity_ == 0 ? 16 : 2 * capacity_);
-    const ContactColumns c = columns();
-    c.set_kinematics(size_, kinematics);
-    c.set_history(size_, history);
+    columns_.set_kinematics(size_, kinematics);
+    columns_.set_history(size_, history);
     ++size_;
   }
 
   /// The array of field f (null when the batch does not hold it).
-  double* operator[](F f) const { return columns()[f]; }
-  ContactColumns columns() const;
+  double* operator[](F f) const { return columns_[f]; }
+  /// Valid until the batch next grows (append, reserve) or changes what it holds.
+  const ContactColumns& columns() const { return columns_; }
 
   ContactKinematics kinematics(std::size_t k) const { return columns().kinematics(k); }
   ContactHistory history(std::size_t k) const { return columns().history(k); }
@@ -97,20 +99,14 @@ class ContactBatch {
 
  private:
   std::size_t held_fields() const { return relative_rotation_ ? field_count : field_count - 6; }
+  /// Points columns_ into data_ (after every allocation).
+  void point_columns();
 
   std::unique_ptr<double[]> data_;  ///< the held fields in order, each over capacity_ contacts
   std::size_t size_ = 0, capacity_ = 0;
   bool relative_rotation_ = true;
+  ContactColumns columns_{};  ///< kept, not rebuilt per call: append() runs once per contact
 };
-
-inline ContactColumns ContactBatch::columns() const {
-  ContactColumns c;
-  std::size_t slot = 0;
-  for (std::size_t f = 0; f < field_count; ++f)
-    c.start[f] = !relative_rotation_ && is_relative_rotation_field(F(f)) ? nullptr : data_.get() + slot++ * capacity_;
-  c.time_step_s = time_step_s;
-  return c;
-}
 
 inline ContactKinematics ContactColumns::kinematics(std::size_t k) const {
   const ContactColumns& b = *this;
