@@ -75,7 +75,6 @@ class ContactBatch {
   /// With false, the batch holds no relative angular velocity and no extra torque (they read as
   /// zero). Changing it empties the batch.
   void set_relative_rotation(bool held);
-  bool holds_relative_rotation() const { return relative_rotation_; }
   /// Adds a contact (kinematics and the history it starts from; time_step_s is the batch's).
   void append(const ContactKinematics& kinematics, const ContactHistory& history) {
     if (size_ == capacity_) reserve(capacity_ == 0 ? 16 : 2 * capacity_);
