@@ -359,9 +359,10 @@ void Simulation::compute_forces(ThenMove then) {
     for (const ForceShare& s : shares_)
       failed = failed || s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
     // (the single's implied barrier publishes `failed`)
-    // The sum costs the same for every particle, so each thread takes an equal run of them (not
+    // The sum costs about the same per particle, so each thread takes an equal run of them, not
     // the regions it filled: a sparse region has more particles per contact, and the other
-    // thread would wait for it at the region's end).
+    // thread would wait for it at the region's end. (Reading lines the other core wrote costs
+    // more, but less than that wait: docs/performance.md, "Two threads".)
     if (!failed) sum_forces(then, p.size() * t / team, p.size() * (t + 1) / team, state);
   };
   // One thread: no parallel region at all (starting one costs a team allocation per step).
