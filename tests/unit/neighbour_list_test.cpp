@@ -3,10 +3,13 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <random>
 
 #include "dem/contact/hertz_impact.h"
+#include "dem/geometry/cylinder_wall.h"
+#include "dem/geometry/plane_wall.h"
 #include "dem/neighbour/neighbour_list.h"
 #include "dem/neighbour/pair_search.h"
 #include "support/impact.h"
@@ -224,5 +227,65 @@ TEST_CASE("Rebuilding the neighbour list during contacts does not change the mot
     CHECK(a.velocity_m_per_s[k] == b.velocity_m_per_s[k]);
     CHECK(a.angular_velocity_rad_per_s[k] == b.angular_velocity_rad_per_s[k]);
     CHECK(a.position_m[k] == b.position_m[k]);
+  }
+}
+
+// The wall candidates are found in chunks of the store on the threads: more particles than one
+// chunk, near two walls, with 1, 2 and 3 threads, against the definition (surface within the
+// skin, not prescribed; each list in index order), and their histories kept across a reorder.
+TEST_CASE("Wall candidates over several chunks: the definition, in index order, for any number of threads",
+          "[neighbour][history]") {
+  ParticleStore p = random_packing(7, 5000, {0.04, 0.04, 0.04}, 0);
+  std::vector<std::unique_ptr<Wall>> walls;
+  walls.push_back(std::make_unique<PlaneWall>("floor", 0, Vec3(0, 0, 0.004), Vec3::UnitZ()));
+  walls.push_back(std::make_unique<CylinderWall>("pot", 0, Vec3(0.02, 0.02, 0.0), 0.019));
+  const double skin_m = 5e-4;
+  auto distance_m = [&](std::size_t w, std::uint32_t k) {
+    return w == 0 ? p.position_m[k].z() - 0.004
+                  : 0.019 - std::hypot(p.position_m[k].x() - 0.02, p.position_m[k].y() - 0.02);
+  };
+  auto expected = [&](std::size_t w) {
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t k = 0; k < p.size(); ++k)
+      if (p.motion[k] != Motion::prescribed && distance_m(w, k) < p.radius_m[k] + skin_m) out.push_back(k);
+    return out;
+  };
+  for (int threads : {1, 2, 3}) {
+    INFO(threads << " thread(s)");
+    NeighbourList list(skin_m);
+    list.rebuild(p, walls, 0.0, threads);
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      std::vector<std::uint32_t> found;
+      for (const WallCandidate& c : list.wall_candidates()[w]) found.push_back(c.i);
+      INFO("wall " << walls[w]->name());
+      CHECK(found == expected(w));
+      CHECK(found.size() > 400);  // several chunks contribute
+      // Tag the touching ones by id; a reorder of the store must keep each on its particle.
+      for (WallCandidate& c : list.wall_candidates()[w]) {
+        c.touching = distance_m(w, c.i) < p.radius_m[c.i];
+        c.history = c.touching ? tagged_history(p.id[c.i], -1 - static_cast<ParticleId>(w)) : ContactHistory{};
+      }
+    }
+    ParticleStore shuffled = p;
+    std::vector<std::uint32_t> order(p.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::shuffle(order.begin(), order.end(), std::mt19937(threads));
+    shuffled.reorder(order);
+    list.rebuild(shuffled, walls, 0.0, threads);
+    std::size_t touching = 0;
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      for (const WallCandidate& c : list.wall_candidates()[w]) {
+        const Vec3& x = shuffled.position_m[c.i];
+        const double d = w == 0 ? x.z() - 0.004 : 0.019 - std::hypot(x.x() - 0.02, x.y() - 0.02);
+        const bool should = d < shuffled.radius_m[c.i];
+        INFO("wall " << w << ", particle id " << shuffled.id[c.i]);
+        REQUIRE(c.touching == should);
+        if (!should) continue;
+        ++touching;
+        const ContactHistory h = tagged_history(shuffled.id[c.i], -1 - static_cast<ParticleId>(w));
+        CHECK(c.history.normal_force_N == h.normal_force_N);
+        CHECK(c.history.tangential_displacement_m == h.tangential_displacement_m);
+      }
+    CHECK(touching > 200);
   }
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "dem/core/buffer_room.h"
+
 namespace dem {
 
 ContactBatch::ContactBatch(const ContactBatch& other) : relative_rotation_(other.relative_rotation_) {
@@ -38,7 +40,7 @@ void ContactBatch::reserve(std::size_t contacts) {
 
 void ContactBatch::clear_and_fit(std::size_t contacts) {
   size_ = 0;
-  if (capacity_ >= contacts && 4 * capacity_ <= 5 * contacts) return;
+  if (!needs_refit(capacity_, contacts)) return;
   data_.reset();
   capacity_ = 0;
   point_columns();

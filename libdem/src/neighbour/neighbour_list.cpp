@@ -1,9 +1,11 @@
 #include "dem/neighbour/neighbour_list.h"
 
 #include <algorithm>
+#include <exception>
 #include <numeric>
 #include <string>
 
+#include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 
 namespace dem {
@@ -16,15 +18,6 @@ ContactHistory flipped(ContactHistory h) {
   return h;
 }
 
-template <class T>
-void release(std::vector<T>& v) {
-  std::vector<T>().swap(v);
-}
-
-template <class T>
-std::size_t heap_bytes(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
 }  // namespace
 
 NeighbourList::NeighbourList(double skin_m) : skin_m_(skin_m) {
@@ -49,18 +42,16 @@ void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::uniqu
     for (std::size_t k = 0; k < now_index.size(); ++k) now_index[k] = p.index_of(id_at_build_[k]);
 
   carry_pair_histories(p, now_index, threads);
-  build_wall_candidates(p, walls, time_s, now_index);
+  build_wall_candidates(p, walls, time_s, now_index, threads);
   position_at_build_m_ = p.position_m;
   id_at_build_ = p.id;
   layout_version_at_build_ = p.layout_version();
   ++rebuild_count_;
-  // The scratch of a build is as large as the lists: give it back (allocating it again at each
-  // rebuild costs 1-2% of a mill run's samples, in page faults).
-  release(found_);
-  release(kept_);
-  release(kept_start_);
-  release(wall_points_);
-  release(all_indices_);
+  // The carry-over's scratch (48 B per touching pair) is given back: kept, it would take the
+  // densest bed over 1 KiB per ball, and faulting it in again costs about 0.3 ms per rebuild of
+  // the reference case. (The lists themselves are kept, with room to grow: a reallocated history
+  // list, 2.7 MB there, cost 4-10 ms per rebuild in page faults.)
+  std::vector<Kept>().swap(kept_);
 }
 
 void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index,
@@ -80,14 +71,14 @@ void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vect
   }
   // kept_start_[k] .. kept_start_[k + 1] now holds the kept pairs whose first partner is k.
 
-  grid_.find_pairs(p, skin_m_, found_, threads);
-  pairs_.resize(found_.size());
-  pair_touching_.assign(found_.size(), 0);
-  pair_histories_.assign(found_.size(), ContactHistory{});
+  // The old list is no longer needed: the new one is found in its place, about as long.
+  fit_room_with_headroom(pairs_, pairs_.size());
+  grid_.find_pairs(p, skin_m_, pairs_, threads);
+  assign_with_room(pair_touching_, pairs_.size(), std::uint8_t{0});
+  assign_with_room(pair_histories_, pairs_.size(), ContactHistory{});
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::size_t u = 0; u < found_.size(); ++u) {
-    const IndexPair& f = found_[u];
-    pairs_[u] = {f.i, f.j};
+  for (std::size_t u = 0; u < pairs_.size(); ++u) {
+    const PairCandidate f = pairs_[u];
     for (std::uint32_t e = kept_start_[f.i]; e < kept_start_[f.i + 1]; ++e)
       if (kept_[e].partner == f.j) {
         pair_touching_[u] = 1;
@@ -98,28 +89,58 @@ void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vect
 }
 
 void NeighbourList::build_wall_candidates(const ParticleStore& p, const std::vector<std::unique_ptr<Wall>>& walls,
-                                          double time_s, const std::vector<std::uint32_t>& now_index) {
+                                          double time_s, const std::vector<std::uint32_t>& now_index, int threads) {
   wall_candidates_.resize(walls.size());
+  if (walls.empty()) return;
   const std::size_t n = p.size();
-  all_indices_.resize(n);
-  std::iota(all_indices_.begin(), all_indices_.end(), 0u);
-  wall_points_.resize(n);
+  // Particles are tested in chunks, on the threads, with a chunk's worth of wall points each
+  // (not one per particle: 56 B per ball), and flagged; the list is then written in index order.
+  constexpr std::size_t chunk = 1024;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  wall_flag_.resize(n);
   std::vector<WallCandidate> old;
-  std::vector<const ContactHistory*> kept(walls.empty() ? 0 : n);
+  std::vector<std::pair<std::uint32_t, const ContactHistory*>> kept;  // touching, by index now
   for (std::size_t w = 0; w < walls.size(); ++w) {
     std::vector<WallCandidate>& list = wall_candidates_[w];
     old.swap(list);
-    std::fill(kept.begin(), kept.end(), nullptr);
+    kept.clear();
     for (const WallCandidate& c : old)
-      if (c.touching) kept[now_index[c.i]] = &c.history;
-    walls[w]->nearest_points(p.position_m, all_indices_, time_s, wall_points_);
+      if (c.touching) kept.emplace_back(now_index[c.i], &c.history);
+    std::sort(kept.begin(), kept.end());
+
+    std::exception_ptr error;
+#pragma omp parallel num_threads(threads) if (threads > 1 && chunks > 1)
+    {
+      std::vector<std::uint32_t> indices;
+      std::vector<WallPoint> points;
+#pragma omp for schedule(static)
+      for (std::size_t b = 0; b < chunks; ++b) {
+        const std::size_t first = b * chunk, last = std::min(n, first + chunk);
+        indices.resize(last - first);
+        std::iota(indices.begin(), indices.end(), static_cast<std::uint32_t>(first));
+        points.resize(indices.size());
+        try {
+          walls[w]->nearest_points(p.position_m, indices, time_s, points);
+        } catch (...) {
+#pragma omp critical(dem_wall_candidates_error)
+          if (!error) error = std::current_exception();
+          continue;
+        }
+        for (std::size_t k = first; k < last; ++k)
+          wall_flag_[k] = p.motion[k] != Motion::prescribed && points[k - first].distance_m < p.radius_m[k] + skin_m_;
+      }
+    }
+    if (error) std::rethrow_exception(error);
+
     list.clear();
+    auto next_kept = kept.begin();
     for (std::uint32_t k = 0; k < n; ++k) {
-      if (p.motion[k] == Motion::prescribed || wall_points_[k].distance_m >= p.radius_m[k] + skin_m_) continue;
+      if (!wall_flag_[k]) continue;
       WallCandidate c{k, false, {}};
-      if (kept[k]) {
+      while (next_kept != kept.end() && next_kept->first < k) ++next_kept;
+      if (next_kept != kept.end() && next_kept->first == k) {
         c.touching = true;
-        c.history = *kept[k];
+        c.history = *next_kept->second;
       }
       list.push_back(c);
     }
@@ -133,10 +154,9 @@ std::vector<std::uint32_t> NeighbourList::spatial_order(const ParticleStore& p) 
 }
 
 std::size_t NeighbourList::memory_bytes() const {
-  std::size_t bytes = heap_bytes(found_) + heap_bytes(pairs_) + heap_bytes(pair_touching_) +
-                      heap_bytes(pair_histories_) + heap_bytes(position_at_build_m_) +
-                      heap_bytes(id_at_build_) + heap_bytes(kept_start_) + heap_bytes(kept_) +
-                      heap_bytes(wall_points_) + heap_bytes(all_indices_) + grid_.memory_bytes();
+  std::size_t bytes = heap_bytes(pairs_) + heap_bytes(pair_touching_) + heap_bytes(pair_histories_) +
+                      heap_bytes(position_at_build_m_) + heap_bytes(id_at_build_) + heap_bytes(kept_start_) +
+                      heap_bytes(kept_) + heap_bytes(wall_flag_) + grid_.memory_bytes();
   for (const auto& list : wall_candidates_) bytes += heap_bytes(list);
   return bytes;
 }

@@ -72,18 +72,28 @@ void CellGrid::find_pairs(const ParticleStore& p, double skin_m, std::vector<Ind
     find_pairs_in_cells(p, skin_m, 0, cells, out);
     return;
   }
-  found_by_thread_.resize(threads);
+  // Each thread searches a contiguous range of cells holding about equal numbers of particles
+  // (the cells of a mill's bounding box are far from equally full). Thread 0 writes into out,
+  // the others into parts joined after it in cell order.
+  found_by_thread_.resize(threads - 1);
+  const std::size_t n = p.size();
+  auto first_cell = [&](int t) -> std::size_t {
+    if (t == threads) return cells;
+    const auto particles_before = static_cast<std::uint32_t>(n * t / threads);
+    return std::lower_bound(cell_start_.begin(), cell_start_.begin() + cells, particles_before) - cell_start_.begin();
+  };
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int t = 0; t < threads; ++t) {
-    found_by_thread_[t].clear();
-    find_pairs_in_cells(p, skin_m, cells * t / threads, cells * (t + 1) / threads, found_by_thread_[t]);
+    std::vector<IndexPair>& part = t == 0 ? out : found_by_thread_[t - 1];
+    part.clear();
+    find_pairs_in_cells(p, skin_m, first_cell(t), first_cell(t + 1), part);
   }
-  std::size_t total = 0;
+  std::size_t total = out.size();
   for (const auto& part : found_by_thread_) total += part.size();
-  out.reserve(total);
+  if (out.capacity() < total) out.reserve(total + total / 16);  // reserve(total) would reallocate at each growth
   for (auto& part : found_by_thread_) {
     out.insert(out.end(), part.begin(), part.end());
-    std::vector<IndexPair>().swap(part);  // scratch as large as the list: released like NeighbourList's
+    std::vector<IndexPair>().swap(part);  // scratch of half the list: 16 B per ball on two threads
   }
 }
 

@@ -10,6 +10,7 @@
 #include <omp.h>
 #endif
 
+#include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 
 namespace dem {
@@ -35,20 +36,6 @@ int team_size() {
 #endif
 }
 
-template <class T>
-std::size_t heap_bytes(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
-
-/// Gives v room for `wanted` elements, reallocating (and emptying it) only when it has less or
-/// more than 1.25 times as much: growth by push_back doubles, and a group's contacts hold most of
-/// the memory of a dense packing (half of it was slack before).
-template <class T>
-void fit_room(std::vector<T>& v, std::size_t wanted) {
-  if (v.capacity() >= wanted && 4 * v.capacity() <= 5 * wanted) return;
-  std::vector<T>().swap(v);
-  v.reserve(wanted);
-}
 }  // namespace
 
 void Simulation::Group::restart() {

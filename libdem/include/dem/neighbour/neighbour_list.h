@@ -13,12 +13,10 @@
 
 namespace dem {
 
-/// A candidate pair. Its state is in NeighbourList::pair_touching() and pair_histories() at the
-/// same index: the force pass streams the indices of every candidate each step, and touches the
-/// histories only of those that touch (a quarter of them in a dense packing).
-struct PairCandidate {
-  std::uint32_t i, j;  ///< dense indices, i < j
-};
+/// A candidate pair (dense indices, i < j). Its state is in NeighbourList::pair_touching() and
+/// pair_histories() at the same index: the force pass streams the indices of every candidate each
+/// step, and touches the histories only of those that touch (a quarter of them in a dense packing).
+using PairCandidate = IndexPair;
 
 struct WallCandidate {
   std::uint32_t i;  ///< dense particle index
@@ -70,11 +68,10 @@ class NeighbourList {
  private:
   void carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index, int threads);
   void build_wall_candidates(const ParticleStore& p, const std::vector<std::unique_ptr<Wall>>& walls, double time_s,
-                             const std::vector<std::uint32_t>& now_index);
+                             const std::vector<std::uint32_t>& now_index, int threads);
 
   double skin_m_;
   CellGrid grid_;
-  std::vector<IndexPair> found_;
   std::vector<PairCandidate> pairs_;
   std::vector<std::uint8_t> pair_touching_;
   std::vector<ContactHistory> pair_histories_;
@@ -83,15 +80,15 @@ class NeighbourList {
   std::vector<ParticleId> id_at_build_;  ///< who was at each dense index at the last build
   std::uint64_t layout_version_at_build_ = ~std::uint64_t{0};
   std::size_t rebuild_count_ = 0;
-  // Scratch kept between builds.
+  // Scratch of a build: kept_start_ and wall_flag_ (4 and 1 B per ball) are kept between builds,
+  // kept_ is given back (see rebuild).
   std::vector<std::uint32_t> kept_start_;
   struct Kept {
     std::uint32_t partner;
     ContactHistory history;  ///< seen from the first partner now
   };
   std::vector<Kept> kept_;
-  std::vector<WallPoint> wall_points_;
-  std::vector<std::uint32_t> all_indices_;
+  std::vector<std::uint8_t> wall_flag_;  ///< per particle: a candidate of the wall being built
 };
 
 }  // namespace dem

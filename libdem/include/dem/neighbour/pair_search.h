@@ -38,7 +38,7 @@ class CellGrid {
 
   int dims_[3] = {0, 0, 0};
   std::vector<std::uint32_t> cell_start_, sorted_;
-  std::vector<std::vector<IndexPair>> found_by_thread_;
+  std::vector<std::vector<IndexPair>> found_by_thread_;  ///< threads 1.. (thread 0 writes the output); emptied
 };
 
 }  // namespace dem
