@@ -1,6 +1,7 @@
 // (a) The force loop per contact law on the dense packing, and (b) a user-defined law against the
 // built-in law with the same arithmetic. Two views: the law's own pass over a batch of the
-// packing's contacts, and a whole Simulation::step() (gather, law, scatter, kick, drift).
+// packing's contacts, and a whole Simulation::step() (gather, law, scatter, kick, drift); and
+// (c) the step against the number of balls at the same packing structure.
 #include <benchmark/benchmark.h>
 
 #include "scenes.h"
@@ -46,10 +47,9 @@ void BM_contact_law(benchmark::State& state, LawCase law_case) {
   state.counters["sliding_fraction"] = static_cast<double>(sliding) / static_cast<double>(batch.size());
 }
 
-void BM_step(benchmark::State& state, LawCase law_case) {
-  PackedScene& s = scene(law_case);
-  // Every step starts from the same state, so the packing neither relaxes nor triggers a
-  // neighbour rebuild; the restore is not timed.
+/// Times Simulation::step() of s. Every step starts from the same state, so the packing neither
+/// relaxes nor triggers a neighbour rebuild; the restore is not timed.
+void time_steps(benchmark::State& state, PackedScene& s) {
   for (auto _ : state) {
     s.sim->step();
     state.PauseTiming();
@@ -57,6 +57,23 @@ void BM_step(benchmark::State& state, LawCase law_case) {
     state.ResumeTiming();
   }
   set_per_contact_counters(state, s.sim->contact_totals().pair_contacts);
+}
+
+void BM_step(benchmark::State& state, LawCase law_case) { time_steps(state, scene(law_case)); }
+
+/// The step of the study's law on packings of 2,000 to 500,000 balls (first argument), on 1 or 2
+/// threads (second): the same structure (contacts per ball) at every size, so that the cost per
+/// particle-step shows what the size alone does. Run with --benchmark_enable_random_interleaving
+/// to compare the thread counts side by side.
+void BM_step_size(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  PackedScene& s = cached(n, [n] { return std::make_unique<PackedScene>(n, LawCase::hertz_ratio); });
+  s.sim->set_thread_count(static_cast<int>(state.range(1)));
+  time_steps(state, s);
+  state.counters["time_per_particle"] = benchmark::Counter(
+      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["contacts_per_particle"] =
+      static_cast<double>(s.sim->contact_totals().pair_contacts) / static_cast<double>(n);
 }
 
 BENCHMARK_CAPTURE(BM_contact_law, hertz_ratio, LawCase::hertz_ratio);
@@ -69,6 +86,10 @@ BENCHMARK_CAPTURE(BM_step, hertz_frictionless, LawCase::hertz_frictionless)->Uni
 BENCHMARK_CAPTURE(BM_step, hertz_mindlin, LawCase::hertz_mindlin)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_step, linear_none, LawCase::linear_none)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_step, user_linear, LawCase::user_linear)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_step_size)
+    ->ArgsProduct({{2000, 6000, 20000, 60000, 200000, 500000}, {1, 2}})
+    ->UseRealTime()  // two threads: the main thread's CPU time is not the step's
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dem::bench
