@@ -2,7 +2,7 @@
 """libdem beside LIGGGHTS 3.8 on the stirred-mill reference case, in one run, alternating.
 
     liggghts_compare.py BUILD_DIR [--work DIR] [--steps N] [--reps R] [--state FILE]
-                        [--settle-steps S] [--skin M] [--full] [--json OUT.json]
+                        [--settle-steps S] [--skin M] [--full] [--paired P] [--json OUT.json]
 
 Both codes run the same scene (../shared/bench/liggghts/in.mill.liggghts and
 tests/bench/mill_liggghts_law.json: Hertz-Mindlin, restitution 0.051, dt 2e-6 s, skin 0.6 mm) from the
@@ -17,6 +17,13 @@ The dense state: the media after 0.1 s of the libdem Hertz-Mindlin run from the 
 have then turned half a revolution, which maps the stirrer onto itself, so both codes start the
 state with the blades at their t = 0 pose.
 
+--paired P also runs P pairs of one-core runs per libdem law with LIGGGHTS and libdem at the same
+time, each pinned to its own core (taskset), the cores swapped within a pair: this machine's two
+cores differ in speed by up to 30% and its speed drifts by up to 50% within minutes, so runs one
+after the other compare machine phases as much as codes; in a pair both codes see the same phase
+and the geometric mean of its two ratios cancels the cores' difference. (They share the memory
+bandwidth while they run.)
+
 --full also runs the whole case from the lattice (100,000 steps, 0.2 s) once per code and core
 count and reports the whole-run rate and that of its second half (0.1-0.2 s, the dense phase).
 
@@ -25,6 +32,7 @@ tests/bench/mill/dem_mill_bench, python3 (stdlib only).
 """
 import argparse
 import json
+import math
 import os
 import pathlib
 import platform
@@ -40,11 +48,22 @@ DECK_DIR = REPO.parent / "shared" / "bench" / "liggghts"
 PARTICLES = 17060
 
 
+def start(cmd, cwd, env=None, core=None):
+    """Starts cmd; with a core, pinned to it (taskset)."""
+    pinned = cmd if core is None else ["taskset", "-c", str(core)] + cmd
+    return subprocess.Popen([str(c) for c in pinned], cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=env)
+
+
+def finish(proc):
+    out, err = proc.communicate()
+    if proc.returncode != 0:
+        sys.exit(f"failed ({proc.returncode}): {' '.join(proc.args)}\n{out[-2000:]}\n{err[-2000:]}")
+    return out
+
+
 def run(cmd, cwd, env=None):
-    out = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=env)
-    if out.returncode != 0:
-        sys.exit(f"failed ({out.returncode}): {' '.join(map(str, cmd))}\n{out.stdout[-2000:]}\n{out.stderr[-2000:]}")
-    return out.stdout
+    return finish(start(cmd, cwd, env))
 
 
 def write_data_file(lattice_data, state_csv, out_path):
@@ -79,21 +98,57 @@ def liggghts_cmd(cores, steps, datafile, skin):
     return base if cores == 1 else ["mpirun", "--allow-run-as-root", "-np", str(cores)] + base
 
 
-def time_liggghts(work, cores, steps, datafile, skin):
-    out = run(liggghts_cmd(cores, steps, datafile, skin), work, dict(os.environ, OMP_NUM_THREADS="1"))
+def start_liggghts(work, cores, steps, datafile, skin, core=None):
+    return start(liggghts_cmd(cores, steps, datafile, skin), work, dict(os.environ, OMP_NUM_THREADS="1"), core)
+
+
+def loop_time_s(out):
     m = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", out)
     if not m:
         sys.exit("no 'Loop time' line in the LIGGGHTS output:\n" + out[-2000:])
-    return float(m.group(1)), out
+    return float(m.group(1))
+
+
+def time_liggghts(work, cores, steps, datafile, skin):
+    out = finish(start_liggghts(work, cores, steps, datafile, skin))
+    return loop_time_s(out), out
+
+
+def start_libdem(build, scene, threads, steps, skin, state=None, extra=(), core=None):
+    cmd = [build / "tests" / "bench" / "mill" / "dem_mill_bench", scene, "--threads", str(threads), "--steps", str(steps),
+           "--set", f"neighbour.skin={skin!r}"]
+    if state:
+        cmd += ["--state", state]
+    return start(cmd + list(extra), REPO, core=core)
+
+
+def libdem_result(out):
+    return json.loads(out.strip().splitlines()[-1])
 
 
 def time_libdem(build, scene, threads, steps, skin, state=None, extra=()):
-    cmd = [str(build / "tests" / "bench" / "mill" / "dem_mill_bench"), str(scene), "--threads", str(threads), "--steps", str(steps),
-           "--set", f"neighbour.skin={skin!r}"]
-    if state:
-        cmd += ["--state", str(state)]
-    result = json.loads(run(cmd + list(extra), REPO).strip().splitlines()[-1])
+    result = libdem_result(finish(start_libdem(build, scene, threads, steps, skin, state, extra)))
     return result["wall_s"], result
+
+
+def paired_one_core(build, scenes, work, steps, skin, state, pairs):
+    """One-core speed of libdem against LIGGGHTS from runs of both at the same time, one per core,
+    the cores swapped within each pair: the cores' different speeds cancel in the geometric mean
+    of a pair's two ratios, and both codes see the same machine phase."""
+    result = {}
+    for code, scene in scenes.items():
+        ratios = []
+        for rep in range(2 * pairs):
+            core = rep % 2
+            ligg = start_liggghts(work, 1, steps, "dense.data", skin, core=core)
+            dem = start_libdem(build, scene, 1, steps, skin, state, core=1 - core)
+            t_ligg, t_dem = loop_time_s(finish(ligg)), libdem_result(finish(dem))["wall_s"]
+            ratios.append(t_ligg / t_dem)
+            print(f"paired run {rep + 1}, {code}: LIGGGHTS on core {core} {1e3 * t_ligg / steps:.3f} ms/step, "
+                  f"libdem on core {1 - core} {1e3 * t_dem / steps:.3f} ms/step", flush=True)
+        per_pair = [math.sqrt(ratios[k] * ratios[k + 1]) for k in range(0, len(ratios), 2)]
+        result[code] = {"speed_vs_liggghts_per_pair": per_pair, "median": statistics.median(per_pair), "ratios": ratios}
+    return result
 
 
 def machine():
@@ -118,6 +173,8 @@ def main():
     ap.add_argument("--skin", type=float, default=0.0006, help="neighbour skin of both codes, m")
     ap.add_argument("--full", action="store_true")
     ap.add_argument("--json", type=pathlib.Path)
+    ap.add_argument("--paired", type=int, default=0, metavar="P",
+                    help="also P pairs of one-core runs of LIGGGHTS and libdem at the same time, one per core")
     args = ap.parse_args()
     build = args.build.resolve()
     for tool in ("liggghts", "mpirun"):
@@ -171,6 +228,16 @@ def main():
         print(f"| {name} | {cores} | {1e3 * t:.3f} | {row['ns_per_particle_step_per_core']:.1f} | "
               f"{row['particle_steps_per_s']:.3g} | {ratio:.2f}x | {'' if speedup is None else f'{speedup:.2f}x'} |")
 
+    paired = {}
+    if args.paired > 0:
+        print(f"\npaired one-core runs, {args.paired} pairs per law: LIGGGHTS and libdem at the same time, one per core, "
+              "cores swapped within a pair")
+        paired = paired_one_core(build, {"mindlin": mindlin, "study": study}, work, args.steps, args.skin, state,
+                                 args.paired)
+        for code, name in (("mindlin", "LIGGGHTS' law"), ("study", "the study's law")):
+            per_pair = ", ".join(f"{r:.2f}x" for r in paired[code]["speed_vs_liggghts_per_pair"])
+            print(f"libdem, {name}, 1 core: speed vs LIGGGHTS per pair {per_pair}; median {paired[code]['median']:.2f}x")
+
     full = []
     if args.full:
         print("\nwhole case from the lattice, 100,000 steps (0.2 s), one run each")
@@ -189,7 +256,7 @@ def main():
                   f"{'?' if second is None else f'{1e3 * second / 5e4:.3f} ms/step'} |", flush=True)
 
     report = {"machine": machine(), "steps": args.steps, "skin_m": args.skin, "reps": args.reps, "state": str(state), "table": rows,
-              "full_runs": full, "libdem_run": {f"{k[0]}_{k[1]}": v for k, v in details.items()}}
+              "full_runs": full, "paired_one_core": paired, "libdem_run": {f"{k[0]}_{k[1]}": v for k, v in details.items()}}
     print("\nmachine:", json.dumps(report["machine"]))
     if args.json:
         args.json.write_text(json.dumps(report, indent=2) + "\n")

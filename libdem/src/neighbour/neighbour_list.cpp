@@ -48,9 +48,9 @@ void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::uniqu
   layout_version_at_build_ = p.layout_version();
   ++rebuild_count_;
   // The carry-over's scratch (48 B per touching pair) is given back: kept, it would take the
-  // densest bed over 1 KiB per ball, and faulting it in again costs about 0.3 ms per rebuild of
-  // the reference case. (The lists themselves are kept, with room to grow: a reallocated history
-  // list, 2.7 MB there, cost 4-10 ms per rebuild in page faults.)
+  // densest bed over 1 KiB per ball, and building it again, page faults included, takes 0.5-0.7 ms
+  // per rebuild of the reference case. (The lists themselves are kept, with room to grow: there a
+  // reallocated history list, 2.7 MB, cost 8-13 ms per rebuild in page faults.)
   std::vector<Kept>().swap(kept_);
 }
 

@@ -29,8 +29,8 @@ void fit_room(std::vector<T>& v, std::size_t wanted) {
 /// Gives v room for n elements and 1/16 more, reallocating (and emptying it) only when
 /// needs_refit(capacity, n): a list whose length creeps up by a few elements per rebuild would
 /// otherwise be reallocated, and its new pages faulted in, every time (std::vector::assign and
-/// reserve allocate exactly what they are asked for; a history list of 67,000 pairs reallocated
-/// at every rebuild cost 4-10 ms per rebuild, as much as the pair search).
+/// reserve allocate exactly what they are asked for; the reference mill's history list, 67,000
+/// pairs, cost 8-13 ms at each rebuild that reallocated it, longer than the pair search).
 template <class T>
 void fit_room_with_headroom(std::vector<T>& v, std::size_t n) {
   if (needs_refit(v.capacity(), n)) fit_room(v, n + n / 16);
