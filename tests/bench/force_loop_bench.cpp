@@ -1,7 +1,8 @@
 // (a) The force loop per contact law on the dense packing, and (b) a user-defined law against the
 // built-in law with the same arithmetic. Two views: the law's own pass over a batch of the
-// packing's contacts, and a whole Simulation::step() (gather, law, scatter, kick, drift); and
-// (c) the step against the number of balls at the same packing structure.
+// packing's contacts, and a whole Simulation::step() (gather, law, scatter, kick, drift) without
+// contact records, and with them for one law; and (c) the step against the number of balls at the
+// same packing structure.
 #include <benchmark/benchmark.h>
 
 #include "scenes.h"
@@ -61,6 +62,17 @@ void time_steps(benchmark::State& state, PackedScene& s) {
 
 void BM_step(benchmark::State& state, LawCase law_case) { time_steps(state, scene(law_case)); }
 
+/// BM_step of the study's law keeping every contact's record, as a run that reads them does
+/// (the driver's energy ledger): what the records cost.
+void BM_step_contact_records(benchmark::State& state) {
+  PackedScene& s = cached(force_loop_particles, [] {
+    auto made = std::make_unique<PackedScene>(force_loop_particles, LawCase::hertz_ratio);
+    made->sim->set_keep_contact_records(true);
+    return made;
+  });
+  time_steps(state, s);
+}
+
 /// The step of the study's law on packings of 2,000 to 500,000 balls (first argument), on 1 or 2
 /// threads (second): the same structure (contacts per ball) at every size, so that the cost per
 /// particle-step shows what the size alone does. Run with --benchmark_enable_random_interleaving
@@ -86,6 +98,7 @@ BENCHMARK_CAPTURE(BM_step, hertz_frictionless, LawCase::hertz_frictionless)->Uni
 BENCHMARK_CAPTURE(BM_step, hertz_mindlin, LawCase::hertz_mindlin)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_step, linear_none, LawCase::linear_none)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_step, user_linear, LawCase::user_linear)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_step_contact_records)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_step_size)
     ->ArgsProduct({{2000, 6000, 20000, 60000, 200000, 500000}, {1, 2}})
     ->UseRealTime()  // two threads: the main thread's CPU time is not the step's

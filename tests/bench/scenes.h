@@ -88,7 +88,7 @@ inline ContactBatch frozen_batch(const Simulation& sim) {
 
 /// The packing as a simulation with one law, started (forces and contacts evaluated once), with
 /// its contacts frozen at that state and the state kept, so that every benchmark starts from the
-/// same contacts whatever ran before.
+/// same contacts whatever ran before. Its steps keep no contact records.
 struct PackedScene {
   std::unique_ptr<Simulation> sim;
   ContactBatch contacts;
@@ -102,6 +102,7 @@ struct PackedScene {
     add_dense_packing(sim->particles(), n, m);
     sim->step();
     contacts = frozen_batch(*sim);
+    sim->set_keep_contact_records(false);
     const ParticleStore& p = sim->particles();
     position_m = p.position_m;
     velocity_m_per_s = p.velocity_m_per_s;

@@ -6,7 +6,8 @@
 // difference in the last bit would grow and show here. With 3 threads there are 3 shares: the
 // same forces added in another order, equal to round-off. And since 1 and 2 threads would agree
 // even if both lost a contact the same way, every particle's force and torque is checked against
-// the sum of the kept contact records (with 1, 2 and 3 threads).
+// the sum of the kept contact records (with 1, 2 and 3 threads). Without contact records (each
+// thread's scratch batch reused item after item) the run is bitwise the same again.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -34,7 +35,7 @@ struct Outcome {
 /// 2,600 balls of 1.5 mm in a pot of 30 mm radius: a simple cubic lattice pressed by 1 um at
 /// every contact (and onto the floor), with random velocities and spins, around a blade of 9
 /// prescribed balls turning at 600 rpm.
-std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator) {
+std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, bool records = true) {
   ContactLawSpec law;
   law.normal.incremental = true;
   law.tangential = {TangentialModel::linear_ratio, 0.2};
@@ -44,6 +45,7 @@ std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator) 
   settings.threads = threads;
   settings.spatial_sort_every_rebuilds = 2;
   settings.spatial_sort_min_particles = 1000;
+  settings.keep_contact_records = records;
   auto sim = test::one_material(settings, law);
   test::add_pot(*sim, 0.03, 0.1);
   const double r = 1.5e-3, pitch = 2 * r - 1e-6, blade_z = r + 3 * pitch;
@@ -65,8 +67,8 @@ std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator) 
   return sim;
 }
 
-Outcome run(int threads, Integrator integrator, int steps) {
-  auto sim = mill_like_scene(threads, integrator);
+Outcome run(int threads, Integrator integrator, int steps, bool records = true) {
+  auto sim = mill_like_scene(threads, integrator, records);
   for (int s = 0; s < steps; ++s) sim->step();
 
   Outcome out;
@@ -82,7 +84,7 @@ Outcome run(int threads, Integrator integrator, int steps) {
   }
   out.totals = sim->contact_totals();
   out.rebuilds = sim->neighbours().rebuild_count();
-  out.contact_force_sum_N = test::contact_force_sum(*sim);
+  if (records) out.contact_force_sum_N = test::contact_force_sum(*sim);
   return out;
 }
 
@@ -184,4 +186,71 @@ TEST_CASE("Threads: a thread count below zero is refused", "[simulation][threads
   CHECK_THROWS_AS(sim.set_thread_count(-2), InputError);
   sim.set_thread_count(2);
   CHECK(sim.thread_count() == 2);
+}
+
+TEST_CASE("Threads: without contact records the run is bitwise the same and keeps its totals", "[simulation][threads]") {
+  for (Integrator integrator : {Integrator::velocity_verlet, Integrator::forward_euler}) {
+    INFO(to_string(integrator));
+    const Outcome kept = run(1, integrator, 300);
+    for (int threads : {1, 2}) {
+      INFO(threads << " threads without records");
+      const Outcome bare = run(threads, integrator, 300, false);
+      REQUIRE(kept.totals.pair_contacts > 500);
+      CHECK(bare.rebuilds == kept.rebuilds);
+      CHECK(bare.totals.pair_contacts == kept.totals.pair_contacts);
+      CHECK(bare.totals.wall_contacts == kept.totals.wall_contacts);
+      CHECK(bare.totals.elastic_energy_J == kept.totals.elastic_energy_J);
+      CHECK(bare.totals.normal_damping_power_W == kept.totals.normal_damping_power_W);
+      CHECK(bare.totals.tangential_damping_power_W == kept.totals.tangential_damping_power_W);
+      CHECK(bare.totals.friction_power_W == kept.totals.friction_power_W);
+      std::size_t differing = 0;
+      for (std::size_t k = 0; k < kept.x.size(); ++k)
+        differing += kept.x[k] != bare.x[k] || kept.v[k] != bare.v[k] || kept.w[k] != bare.w[k] || kept.f[k] != bare.f[k];
+      CHECK(differing == 0);
+    }
+  }
+}
+
+TEST_CASE("Threads: the contact totals are the sums of the contact records", "[simulation][threads]") {
+  // Tallied item by item in the force pass, so checked here against the records themselves.
+  auto sim = mill_like_scene(2, Integrator::velocity_verlet);
+  for (int s = 0; s < 200; ++s) sim->step();
+  std::size_t pairs = 0, walls = 0;
+  double elastic_J = 0.0, normal_W = 0.0, tangential_W = 0.0, friction_W = 0.0;
+  sim->for_each_contact([&](const ContactRef& ref, const ContactKinematics&, const ContactResult& r) {
+    ++(ref.wall == ContactRef::no_wall ? pairs : walls);
+    elastic_J += r.elastic_energy_J;
+    normal_W += r.normal_damping_power_W;
+    tangential_W += r.tangential_damping_power_W;
+    friction_W += r.friction_power_W;
+  });
+  const ContactTotals& t = sim->contact_totals();
+  REQUIRE(pairs > 500);
+  REQUIRE(walls > 50);
+  REQUIRE(friction_W > 0.0);  // some contacts slide
+  CHECK(t.pair_contacts == pairs);
+  CHECK(t.wall_contacts == walls);
+  // Sums of the same terms grouped by item: round-off only.
+  CHECK(t.elastic_energy_J == Approx(elastic_J).epsilon(1e-12));
+  CHECK(t.normal_damping_power_W == Approx(normal_W).epsilon(1e-12));
+  CHECK(t.tangential_damping_power_W == Approx(tangential_W).epsilon(1e-12));
+  CHECK(t.friction_power_W == Approx(friction_W).epsilon(1e-12));
+}
+
+TEST_CASE("Threads: for_each_contact after a step without records is refused, and works once they are back",
+          "[simulation][threads]") {
+  auto sim = mill_like_scene(1, Integrator::velocity_verlet, false);
+  sim->step();
+  REQUIRE(sim->contact_totals().pair_contacts > 500);
+  try {
+    sim->for_each_contact([](const ContactRef&, const ContactKinematics&, const ContactResult&) {});
+    FAIL("for_each_contact ran without records");
+  } catch (const SimulationError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("keep_contact_records = false"));
+  }
+  sim->set_keep_contact_records(true);
+  sim->step();
+  std::size_t seen = 0;
+  sim->for_each_contact([&](const ContactRef&, const ContactKinematics&, const ContactResult&) { ++seen; });
+  CHECK(seen == sim->contact_totals().pair_contacts + sim->contact_totals().wall_contacts);
 }

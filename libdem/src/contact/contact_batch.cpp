@@ -27,8 +27,19 @@ void ContactBatch::point_columns() {
                                                                                 : data_.get() + slot++ * capacity_;
 }
 
+namespace {
+// The arrays' length: an odd number of 64 B lines. Arrays a power of two apart (a batch that grew
+// by doubling, 512 contacts: 4 KB) fall into the same sets of the L1 cache, and a law's loop over
+// its 24 arrays then evicts its own lines: the step of the reference case took 20% longer so.
+std::size_t odd_lines(std::size_t contacts) {
+  constexpr std::size_t per_line = 64 / sizeof(double);
+  return (((contacts + per_line - 1) / per_line) | 1) * per_line;
+}
+}  // namespace
+
 void ContactBatch::reserve(std::size_t contacts) {
   if (contacts <= capacity_) return;
+  contacts = odd_lines(contacts);
   const std::size_t fields = held_fields();
   std::unique_ptr<double[]> grown(new double[contacts * fields]);
   for (std::size_t f = 0; f < fields; ++f)

@@ -148,6 +148,8 @@ json run_scene(Scene& scene, const RunOptions& options) {
     columns.push_back(c);
   CsvTable timeseries(dir / "timeseries.csv", columns);
 
+  // The ledger reads every step's contacts.
+  sim.set_keep_contact_records(true);
   EnergyLedger ledger;
   TimestepErrorEstimate timestep_error;
   const SampleSchedule statistics_schedule{static_cast<std::uint64_t>(out.statistics_every_steps),

@@ -48,6 +48,16 @@ void Simulation::Group::restart() {
   fit_room(history_home, wanted);
 }
 
+void Simulation::Group::clear() {
+  batch.clear();
+  refs.clear();
+  history_home.clear();
+}
+
+std::size_t Simulation::Group::memory_bytes() const {
+  return batch.memory_bytes() + heap_bytes(refs) + heap_bytes(history_home);
+}
+
 Simulation::Simulation(SimulationSettings settings) : settings_(settings) {
   if (!(settings_.time_step_s > 0.0) || !std::isfinite(settings_.time_step_s))
     throw InputError("time.dt = " + std::to_string(settings_.time_step_s) + ": must be a finite value > 0 s");
@@ -301,24 +311,30 @@ void Simulation::compute_forces(ThenMove then) {
   ParticleStore& p = particles_;
   const int threads = threads_for_step(), shares = force_shares();
   const std::size_t interactions = interactions_.size();
-  // The contacts of each pair item at the last pass, before its groups restart.
-  if (groups_.size() >= pair_items_ * interactions) {
-    item_contacts_.assign(pair_items_, 0);
-    for (std::size_t g = 0; g < pair_items_ * interactions; ++g) item_contacts_[g / interactions] += groups_[g].refs.size();
-  }
   plan_work();
-  groups_.resize(items_.size() * interactions);
-  for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
-    Group& g = groups_[gi];
-    g.batch.set_relative_rotation(interactions_.law(static_cast<int>(gi % interactions)).uses_relative_rotation());
-    g.restart();
+  records_kept_ = settings_.keep_contact_records;
+  auto prepare = [&](Group& g, std::size_t interaction) {
+    g.batch.set_relative_rotation(interactions_.law(static_cast<int>(interaction)).uses_relative_rotation());
     g.batch.set_time_step_s(settings_.time_step_s);
+  };
+  groups_.resize(records_kept_ ? items_.size() * interactions : 0);
+  for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
+    prepare(groups_[gi], gi % interactions);
+    groups_[gi].restart();
   }
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
   fit_share_buffers();
   thread_state_.resize(threads);
-  for (ThreadState& s : thread_state_) s.moved_too_far = false;
+  for (ThreadState& s : thread_state_) {
+    s.moved_too_far = false;
+    s.scratch.resize(records_kept_ ? 0 : interactions);
+    for (std::size_t g = 0; g < s.scratch.size(); ++g) {
+      prepare(s.scratch[g], g);
+      s.scratch[g].clear();
+    }
+  }
+  item_totals_.assign(items_.size(), ContactTotals{});
   for (ForceShare& share : shares_) {
     share.error = nullptr;
     share.missing_pair = ~std::size_t{0};
@@ -334,11 +350,11 @@ void Simulation::compute_forces(ThenMove then) {
       ForceShare& share = shares_[s];
       for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) {
         gather_pair_contacts(q, share, state);
-        evaluate_item(q, share);
+        evaluate_item(q, share, state);
       }
       for (std::size_t q = wall_item_split_[s]; q < wall_item_split_[s + 1]; ++q) {
         gather_wall_contacts(q, share, state);
-        evaluate_item(q, share);
+        evaluate_item(q, share, state);
       }
     }
 #pragma omp barrier
@@ -380,6 +396,9 @@ void Simulation::compute_forces(ThenMove then) {
                        walls_[s.missing_wall]->name() + ")");
   }
   for (const ThreadState& s : thread_state_) rebuild_due_ = rebuild_due_ || s.moved_too_far;
+  // What the next plan estimates its items' cost from.
+  item_contacts_.resize(pair_items_);
+  for (std::size_t q = 0; q < pair_items_; ++q) item_contacts_[q] = item_totals_[q].pair_contacts;
   totals_valid_ = false;
   force_time_s_ = time_s_;
 }
@@ -387,21 +406,26 @@ void Simulation::compute_forces(ThenMove then) {
 const ContactTotals& Simulation::contact_totals() const {
   if (totals_valid_) return totals_;
   totals_ = ContactTotals{};
-  const std::size_t pair_groups = pair_items_ * interactions_.size();
-  for (std::size_t g = 0; g < groups_.size(); ++g) {
-    const Group& group = groups_[g];
-    (g < pair_groups ? totals_.pair_contacts : totals_.wall_contacts) += group.refs.size();
-    using F = ContactField;
-    const ContactColumns b = group.batch.columns();
-    for (std::size_t k = 0; k < group.batch.size(); ++k) {
-      totals_.elastic_energy_J += b[F::elastic_energy_J][k];
-      totals_.normal_damping_power_W += b[F::normal_damping_power_W][k];
-      totals_.tangential_damping_power_W += b[F::tangential_damping_power_W][k];
-      totals_.friction_power_W += b[F::friction_power_W][k];
-    }
+  for (const ContactTotals& t : item_totals_) {
+    totals_.pair_contacts += t.pair_contacts;
+    totals_.wall_contacts += t.wall_contacts;
+    totals_.elastic_energy_J += t.elastic_energy_J;
+    totals_.normal_damping_power_W += t.normal_damping_power_W;
+    totals_.tangential_damping_power_W += t.tangential_damping_power_W;
+    totals_.friction_power_W += t.friction_power_W;
   }
   totals_valid_ = true;
   return totals_;
+}
+
+void Simulation::require_contact_records() const {
+  if (records_kept_) return;
+  std::ostringstream os;
+  os.precision(9);
+  os << "for_each_contact: the force evaluation at t = " << force_time_s_
+     << " s kept no contact records (SimulationSettings::keep_contact_records = false); set it, or call "
+        "set_keep_contact_records(true), before the step whose contacts are read";
+  throw SimulationError(os.str());
 }
 
 void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state) {
@@ -454,7 +478,7 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
     k.relative_angular_velocity_rad_per_s = p.angular_velocity_rad_per_s[c.i] - p.angular_velocity_rad_per_s[c.j];
     k.effective_radius_m = p.radius_m[c.i] * p.radius_m[c.j] / reach;
     k.effective_mass_kg = p.effective_mass_kg(c.i, c.j);
-    Group& group = groups_[group_index(item, g)];
+    Group& group = item_groups(item, state)[g];
     group.batch.append(k, histories[u]);
     group.history_home.push_back(&histories[u]);
     group.refs.push_back({c.i, c.j, ContactRef::no_wall, lever_i, lever_j});
@@ -508,16 +532,18 @@ void Simulation::gather_wall_contacts(std::size_t item, ForceShare& share, Threa
     kin.relative_angular_velocity_rad_per_s = p.angular_velocity_rad_per_s[c.i];
     kin.effective_radius_m = p.radius_m[c.i];
     kin.effective_mass_kg = p.mass_kg[c.i];
-    Group& group = groups_[group_index(item, g)];
+    Group& group = item_groups(item, state)[g];
     group.batch.append(kin, c.history);
     group.history_home.push_back(&c.history);
     group.refs.push_back({c.i, 0, static_cast<std::uint32_t>(w), lever_i, 0.0});
   }
 }
 
-void Simulation::evaluate_item(std::size_t item, ForceShare& share) {
+void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState& state) {
+  Group* groups = item_groups(item, state);
+  ContactTotals& tally = item_totals_[item];
   for (std::size_t g = 0; g < interactions_.size(); ++g) {
-    Group& group = groups_[group_index(item, static_cast<int>(g))];
+    Group& group = groups[g];
     if (group.batch.size() == 0) continue;
     try {
       interactions_.law(static_cast<int>(g)).evaluate(group.batch);
@@ -528,6 +554,15 @@ void Simulation::evaluate_item(std::size_t item, ForceShare& share) {
     const ContactColumns columns = group.batch.columns();
     for (std::size_t k = 0; k < group.batch.size(); ++k) *group.history_home[k] = columns.history(k);
     add_loads(group, share);
+    using F = ContactField;
+    (item < pair_items_ ? tally.pair_contacts : tally.wall_contacts) += group.batch.size();
+    for (std::size_t k = 0; k < group.batch.size(); ++k) {
+      tally.elastic_energy_J += columns[F::elastic_energy_J][k];
+      tally.normal_damping_power_W += columns[F::normal_damping_power_W][k];
+      tally.tangential_damping_power_W += columns[F::tangential_damping_power_W][k];
+      tally.friction_power_W += columns[F::friction_power_W][k];
+    }
+    if (!records_kept_) group.clear();
   }
 }
 
@@ -621,13 +656,16 @@ double Simulation::gravitational_energy_J() const {
 
 std::size_t Simulation::memory_bytes() const {
   std::size_t bytes = particles_.memory_bytes() + (neighbours_ ? neighbours_->memory_bytes() : 0) + heap_bytes(groups_) +
-                      heap_bytes(shares_) + heap_bytes(prescribed_) +
+                      heap_bytes(shares_) + heap_bytes(prescribed_) + heap_bytes(item_totals_) +
                       heap_bytes(item_contacts_) + heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
                       heap_bytes(item_first_particle_);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
-  for (const Group& g : groups_)
-    bytes += g.batch.memory_bytes() + heap_bytes(g.history_home) + heap_bytes(g.refs);
-  for (const ThreadState& s : thread_state_) bytes += heap_bytes(s.touching_candidates) + heap_bytes(s.wall_indices) + heap_bytes(s.wall_points);
+  for (const Group& g : groups_) bytes += g.memory_bytes();
+  for (const ThreadState& s : thread_state_) {
+    bytes += heap_bytes(s.touching_candidates) + heap_bytes(s.wall_indices) + heap_bytes(s.wall_points) +
+             heap_bytes(s.scratch);
+    for (const Group& g : s.scratch) bytes += g.memory_bytes();
+  }
   return bytes;
 }
 

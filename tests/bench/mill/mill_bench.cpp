@@ -3,6 +3,7 @@
 //
 //   dem_mill_bench SCENE.json [--set key.path=value ...] [--threads T] [--steps N]
 //                  [--split-at STEP] [--state FILE] [--write-state FILE] [--driver DIR]
+//                  [--contact-records]
 //
 // --threads T     threads of the step (default: OpenMP's default, OMP_NUM_THREADS)
 // --steps N       steps to run (default: the scene's duration / dt)
@@ -11,6 +12,9 @@
 // --write-state F write the media's final state (final_state.csv format)
 // --driver DIR    run the whole `dem run` driver (every observer and output, into DIR) instead of
 //                 bare Simulation::step() calls
+// --contact-records  keep every step's contact records (SimulationSettings::keep_contact_records;
+//                 the driver always does, for its energy ledger); without it the bare steps keep
+//                 none, as nothing reads them
 // Prints one JSON object: wall times, ns per particle-step, contacts, rebuilds, memory per ball.
 #include <chrono>
 #include <cstdio>
@@ -45,6 +49,7 @@ std::pair<long, long> resident_kB() {
 struct Options {
   std::string scene_path, state_in, state_out, driver_dir;
   std::vector<std::string> overrides;
+  bool contact_records = false;
   int threads = 0;
   long long steps = -1, split_at = -1;
 };
@@ -64,6 +69,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--state") o.state_in = value();
     else if (a == "--write-state") o.state_out = value();
     else if (a == "--driver") o.driver_dir = value();
+    else if (a == "--contact-records") o.contact_records = true;
     else if (!a.empty() && a[0] == '-') throw dem::InputError("unknown option '" + a + "'");
     else if (o.scene_path.empty()) o.scene_path = a;
     else throw dem::InputError("more than one scene file given");
@@ -90,6 +96,7 @@ int run(const Options& o) {
   dem::io::Scene scene = dem::io::build_scene(std::move(scene_json));
   dem::Simulation& sim = *scene.simulation;
   if (o.threads > 0) sim.set_thread_count(o.threads);
+  sim.set_keep_contact_records(o.contact_records);  // run_scene turns them on for its ledger
   if (!o.state_in.empty()) load_state(sim.particles(), o.state_in);
   const double dt = sim.settings().time_step_s;
   const long long steps = o.steps >= 0 ? o.steps : std::llround(scene.duration_s / dt);
@@ -112,11 +119,12 @@ int run(const Options& o) {
   const auto [peak_kB, now_kB] = resident_kB();
   const dem::ContactTotals& c = sim.contact_totals();
   std::string json = fmt::format(
-      "{{\"particles\": {}, \"steps\": {}, \"threads\": {}, \"driver\": {}, \"wall_s\": {:.6g}, "
+      "{{\"particles\": {}, \"steps\": {}, \"threads\": {}, \"driver\": {}, \"contact_records\": {}, \"wall_s\": {:.6g}, "
       "\"ns_per_particle_step\": {:.5g}, \"particle_steps_per_s\": {:.5g}, \"neighbour_rebuilds\": {}, "
       "\"pair_candidates\": {}, \"pair_contacts\": {}, \"wall_contacts\": {}, \"library_bytes_per_ball\": {:.1f}, "
       "\"store_bytes_per_ball\": {:.1f}, \"neighbour_list_bytes_per_ball\": {:.1f}, \"peak_rss_bytes_per_ball\": {:.1f}",
-      n, sim.step_count(), sim.thread_count(), o.driver_dir.empty() ? "false" : "true", wall_s,
+      n, sim.step_count(), sim.thread_count(), o.driver_dir.empty() ? "false" : "true",
+      sim.settings().keep_contact_records ? "true" : "false", wall_s,
       1e9 * wall_s / (double(n) * double(sim.step_count())), double(n) * double(sim.step_count()) / wall_s,
       sim.neighbours().rebuild_count(), sim.neighbours().pairs().size(), c.pair_contacts, c.wall_contacts,
       double(sim.memory_bytes()) / double(n), double(sim.particles().memory_bytes()) / double(n),

@@ -41,6 +41,12 @@ struct SimulationSettings {
   int spatial_sort_every_rebuilds = 10;
   /// ... when it holds at least this many particles (smaller stores fit in cache anyway).
   std::size_t spatial_sort_min_particles = 4096;
+  /// Keep every contact of the last force evaluation (kinematics, history, result: about 230 B
+  /// each) for for_each_contact. With false, each thread evaluates its contacts in one scratch
+  /// batch reused work item after work item, so they are never written back to memory, and only
+  /// contact_totals() remains: for runs that read no per-contact data (docs/performance.md, "Contact
+  /// records").
+  bool keep_contact_records = true;
 };
 
 /// Identifies one touching contact of the last force evaluation.
@@ -77,6 +83,8 @@ class Simulation {
   /// Threads the step uses (settings().threads, or OpenMP's default; 1 without OpenMP).
   int thread_count() const;
   void set_thread_count(int threads);
+  /// Takes effect at the next force evaluation (see SimulationSettings::keep_contact_records).
+  void set_keep_contact_records(bool keep) { settings_.keep_contact_records = keep; }
 
   /// Advances one step of settings().time_step_s.
   void step();
@@ -85,14 +93,17 @@ class Simulation {
   /// Time at which the last contact forces were evaluated (t_n for the Euler schemes, t_n+1 for Verlet).
   double force_time_s() const { return force_time_s_; }
 
-  /// Summed on first use after each force evaluation, in for_each_contact's order.
+  /// Summed on first use after each force evaluation, work item after work item (the same order
+  /// whatever the number of threads); kept with or without contact records.
   const ContactTotals& contact_totals() const;
   const NeighbourList& neighbours() const { return *neighbours_; }
 
   /// Calls f(const ContactRef&, const ContactKinematics&, const ContactResult&) for every
-  /// touching contact of the last force evaluation.
+  /// touching contact of the last force evaluation. Throws SimulationError when that evaluation
+  /// kept no contact records (SimulationSettings::keep_contact_records).
   template <class F>
   void for_each_contact(F&& f) const {
+    require_contact_records();
     for (const Group& g : groups_) {
       const ContactColumns columns = g.batch.columns();
       for (std::size_t k = 0; k < g.refs.size(); ++k) f(g.refs[k], columns.kinematics(k), columns.result(k));
@@ -118,6 +129,9 @@ class Simulation {
     std::vector<ContactHistory*> history_home;
     /// Empties the group for a new step, its capacity fitted to the contacts of the last one.
     void restart();
+    /// Empties the group, keeping its capacity (a scratch group, between two items).
+    void clear();
+    std::size_t memory_bytes() const;
   };
   /// The forces and torques that one share of the work items puts on the particles. The items
   /// are split into force_shares() runs, each with its own buffer, and a particle's force is the
@@ -144,6 +158,8 @@ class Simulation {
     std::vector<std::uint32_t> touching_candidates;  ///< scratch of gather_pair_contacts
     std::vector<std::uint32_t> wall_indices;
     std::vector<WallPoint> wall_points;
+    /// Without contact records: the groups of the thread's current item, one per interaction.
+    std::vector<Group> scratch;
   };
 
   /// thread_count(), fewer for a small store (results do not depend on it).
@@ -166,9 +182,16 @@ class Simulation {
   void refresh_pair_item_reach();
   /// Sizes each share's buffer to the particles its items reach.
   void fit_share_buffers();
+  /// The groups an item fills, one per interaction: its records, or the thread's scratch.
+  Group* item_groups(std::size_t item, ThreadState& state) {
+    return records_kept_ ? &groups_[group_index(item, 0)] : state.scratch.data();
+  }
   void gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state);
   void gather_wall_contacts(std::size_t item, ForceShare& share, ThreadState& state);
-  void evaluate_item(std::size_t item, ForceShare& share);
+  /// Runs the laws on the item's groups, writes the histories back, adds the loads and tallies
+  /// the item's totals.
+  void evaluate_item(std::size_t item, ForceShare& share, ThreadState& state);
+  void require_contact_records() const;
   /// Adds the forces and torques of a group's evaluated contacts to a share's buffer.
   void add_loads(const Group& group, ForceShare& share) const;
   /// Sums the shares of particles [first, last), then moves them.
@@ -195,6 +218,7 @@ class Simulation {
   std::size_t rebuilds_since_sort_ = 0;
   std::vector<WorkItem> items_;
   std::size_t pair_items_ = 0;  ///< items_[0, pair_items_) are pair chunks, the rest wall chunks
+  std::vector<ContactTotals> item_totals_;   ///< by item, of the last force pass
   std::vector<std::size_t> item_contacts_;   ///< touching contacts of each pair item at the last force pass
   struct IndexRange {
     std::uint32_t first, last;  ///< particles [first, last]
@@ -207,6 +231,7 @@ class Simulation {
   std::vector<std::size_t> item_cost_;          ///< scratch of plan_work
   std::vector<std::uint32_t> item_first_particle_;  ///< scratch of plan_work
   bool started_ = false;
+  bool records_kept_ = true;  ///< whether the last force evaluation kept its contacts in groups_ (true before any)
   bool has_gravity_ = false;
   bool has_torque_ = true;
   bool rebuild_due_ = false;
