@@ -2,8 +2,13 @@
 // built-in law with the same arithmetic. Two views: the law's own pass over a batch of the
 // packing's contacts, and a whole Simulation::step() (gather, law, scatter, kick, drift) without
 // contact records, and with them for one law; and (c) the step against the number of balls at the
-// same packing structure.
+// same packing structure, alone (`BM_step_size`) and against the 20,000-ball packing in
+// alternating blocks (`BM_step_size_ratio`).
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
 
 #include "scenes.h"
 
@@ -77,15 +82,57 @@ void BM_step_contact_records(benchmark::State& state) {
 /// threads (second): the same structure (contacts per ball) at every size, so that the cost per
 /// particle-step shows what the size alone does. Run with --benchmark_enable_random_interleaving
 /// to compare the thread counts side by side.
+PackedScene& sized_scene(std::size_t n) {
+  return cached(n, [n] { return std::make_unique<PackedScene>(n, LawCase::hertz_ratio); });
+}
+
 void BM_step_size(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  PackedScene& s = cached(n, [n] { return std::make_unique<PackedScene>(n, LawCase::hertz_ratio); });
+  PackedScene& s = sized_scene(n);
   s.sim->set_thread_count(static_cast<int>(state.range(1)));
   time_steps(state, s);
   state.counters["time_per_particle"] = benchmark::Counter(
       static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["contacts_per_particle"] =
       static_cast<double>(s.sim->contact_totals().pair_contacts) / static_cast<double>(n);
+}
+
+/// Wall time of `steps` steps of s, each from the kept state (restores untimed), after one untimed
+/// step that brings the scene back into the cache.
+double block_s(PackedScene& s, int threads, int steps) {
+  s.sim->set_thread_count(threads);
+  s.restore();
+  s.sim->step();
+  double total_s = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    s.restore();
+    const auto start = std::chrono::steady_clock::now();
+    s.sim->step();
+    total_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return total_s;
+}
+
+/// BM_step_size's cost per particle-step at n balls over that at 20,000, from blocks of steps of
+/// the two sizes in turn (about 20 ms of steps each): the two blocks of an iteration see the same
+/// machine phase, which on this project's machine drifts by up to 50% within minutes, and the
+/// median over the iterations (`cost_vs_20000`) is what the size alone costs. Time: n's blocks.
+void BM_step_size_ratio(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  PackedScene& sized = sized_scene(n);
+  PackedScene& reference = sized_scene(force_loop_particles);
+  auto steps_for = [](std::size_t balls) { return static_cast<int>(std::max<std::size_t>(1, 200000 / balls)); };
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    const double sized_s = block_s(sized, threads, steps_for(n)) / static_cast<double>(steps_for(n) * n);
+    const double reference_s = block_s(reference, threads, steps_for(force_loop_particles)) /
+                               static_cast<double>(steps_for(force_loop_particles) * force_loop_particles);
+    ratios.push_back(sized_s / reference_s);
+    state.SetIterationTime(sized_s * static_cast<double>(steps_for(n) * n));
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  state.counters["cost_vs_20000"] = ratios[ratios.size() / 2];
 }
 
 BENCHMARK_CAPTURE(BM_contact_law, hertz_ratio, LawCase::hertz_ratio);
@@ -102,6 +149,11 @@ BENCHMARK(BM_step_contact_records)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_step_size)
     ->ArgsProduct({{2000, 6000, 20000, 60000, 200000, 500000}, {1, 2}})
     ->UseRealTime()  // two threads: the main thread's CPU time is not the step's
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_step_size_ratio)
+    ->ArgsProduct({{2000, 6000, 60000, 200000, 500000}, {1, 2}})
+    ->UseManualTime()
+    ->Iterations(31)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
