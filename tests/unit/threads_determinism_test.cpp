@@ -29,6 +29,7 @@ struct Outcome {
   std::vector<Vec3> x, v, w, f;
   ContactTotals totals;
   std::size_t rebuilds = 0;
+  int threads_used = 0;
   double contact_force_sum_N = 0.0;
 };
 
@@ -46,6 +47,7 @@ std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, 
   settings.spatial_sort_every_rebuilds = 2;
   settings.spatial_sort_min_particles = 1000;
   settings.keep_contact_records = records;
+  settings.min_work_per_thread = 0;  // a light scene, on every thread asked for
   auto sim = test::one_material(settings, law);
   test::add_pot(*sim, 0.03, 0.1);
   const double r = 1.5e-3, pitch = 2 * r - 1e-6, blade_z = r + 3 * pitch;
@@ -84,6 +86,7 @@ Outcome run(int threads, Integrator integrator, int steps, bool records = true) 
   }
   out.totals = sim->contact_totals();
   out.rebuilds = sim->neighbours().rebuild_count();
+  out.threads_used = sim->threads_used();
   if (records) out.contact_force_sum_N = test::contact_force_sum(*sim);
   return out;
 }
@@ -98,6 +101,8 @@ TEST_CASE("Threads: 1 and 2 threads give bitwise the same run", "[simulation][th
     REQUIRE(one.totals.pair_contacts > 500);
     REQUIRE(one.totals.wall_contacts > 50);
     REQUIRE(one.rebuilds >= 3);
+    REQUIRE(one.threads_used == 1);
+    REQUIRE(two.threads_used == 2);
     CHECK(two.rebuilds == one.rebuilds);
     CHECK(two.totals.pair_contacts == one.totals.pair_contacts);
     CHECK(two.totals.wall_contacts == one.totals.wall_contacts);
@@ -114,6 +119,7 @@ TEST_CASE("Threads: 1 and 2 threads give bitwise the same run", "[simulation][th
 TEST_CASE("Threads: 3 threads (3 shares, on a team of 2) add the same forces in another order", "[simulation][threads]") {
   const Outcome one = run(1, Integrator::velocity_verlet, 1), three = run(3, Integrator::velocity_verlet, 1);
   REQUIRE(one.totals.pair_contacts > 500);
+  REQUIRE(three.threads_used >= 2);
   CHECK(three.totals.pair_contacts == one.totals.pair_contacts);
   double largest_N = 0.0, worst_N = 0.0;
   for (std::size_t k = 0; k < one.f.size(); ++k) {
@@ -178,6 +184,25 @@ TEST_CASE("Threads: every particle's force and torque is the sum of its contacts
   }
 }
 
+TEST_CASE("Threads: a light scene runs on one thread, a heavier one on the two asked for", "[simulation][threads]") {
+  // 200 balls apart from each other: the force sum and moves of a few hundred particles are less
+  // work than a parallel region costs.
+  ContactLawSpec law;
+  SimulationSettings settings{1e-6, Integrator::velocity_verlet, {0, 0, -9.81}, 1e-4};
+  settings.threads = 2;  // and the default min_work_per_thread
+  auto sim = test::one_material(settings, law);
+  const double density = sim->interactions().materials()[0].density_kg_per_m3;
+  for (int k = 0; k < 200; ++k) sim->particles().add({-1, 0, 1e-3, density, Vec3(0.01 * k, 0, 0), Vec3::Zero(), Vec3::Zero()});
+  sim->step();
+  CHECK(sim->thread_count() == 2);
+  CHECK(sim->threads_used() == 1);
+  // 20,000 more balls, still apart: their sums and moves (about 100,000 units) pay for two.
+  for (int k = 0; k < 20000; ++k)
+    sim->particles().add({-1, 0, 1e-3, density, Vec3(0.01 * (k % 100), 0.01 * (k / 100 + 1), 0), Vec3::Zero(), Vec3::Zero()});
+  sim->step();
+  CHECK(sim->threads_used() == 2);
+}
+
 TEST_CASE("Threads: a thread count below zero is refused", "[simulation][threads]") {
   SimulationSettings settings;
   settings.threads = -1;
@@ -196,6 +221,7 @@ TEST_CASE("Threads: without contact records the run is bitwise the same and keep
       INFO(threads << " threads without records");
       const Outcome bare = run(threads, integrator, 300, false);
       REQUIRE(kept.totals.pair_contacts > 500);
+      REQUIRE(bare.threads_used == threads);
       CHECK(bare.rebuilds == kept.rebuilds);
       CHECK(bare.totals.pair_contacts == kept.totals.pair_contacts);
       CHECK(bare.totals.wall_contacts == kept.totals.wall_contacts);

@@ -18,8 +18,8 @@ namespace dem {
 namespace {
 // Candidates per work item of the force pass.
 constexpr std::size_t candidates_per_item = 1024;
-// Below this many particles per thread the start of a parallel region costs more than it saves.
-constexpr std::size_t min_particles_per_thread = 1000;
+// A particle's force sum and moves cost about 5 candidate tests (plan_work's unit).
+constexpr std::size_t particle_cost = 5;
 
 int thread_index() {
 #ifdef _OPENMP
@@ -85,8 +85,11 @@ int Simulation::thread_count() const {
 }
 
 int Simulation::threads_for_step() const {
-  const std::size_t by_size = std::max<std::size_t>(1, particles_.size() / min_particles_per_thread);
-  return static_cast<int>(std::min<std::size_t>(thread_count(), by_size));
+  // Before the first force pass the contacts are not known yet: the particles alone decide.
+  const std::size_t per_thread = settings_.min_work_per_thread;
+  if (per_thread == 0) return thread_count();
+  const std::size_t by_work = (work_estimate_ + particle_cost * particles_.size()) / per_thread;
+  return static_cast<int>(std::min<std::size_t>(thread_count(), std::max<std::size_t>(1, by_work)));
 }
 
 void Simulation::set_thread_count(int threads) {
@@ -249,6 +252,7 @@ void Simulation::plan_work() {
   const int shares = force_shares();
   std::size_t total = 0;
   for (std::size_t q = 0; q < pair_items_; ++q) total += cost[q];
+  work_estimate_ = total;
   item_split_.assign(shares + 1, pair_items_);
   item_split_[0] = 0;
   std::size_t done = 0;
@@ -310,6 +314,7 @@ void Simulation::fit_share_buffers() {
 void Simulation::compute_forces(ThenMove then) {
   ParticleStore& p = particles_;
   const int threads = threads_for_step(), shares = force_shares();
+  threads_used_ = threads;
   const std::size_t interactions = interactions_.size();
   plan_work();
   records_kept_ = settings_.keep_contact_records;

@@ -37,6 +37,11 @@ struct SimulationSettings {
   Vec3 gravity_m_per_s2 = Vec3::Zero();
   double skin_m = 0.0;  ///< neighbour skin; 0 picks 0.2 x the largest particle diameter
   int threads = 0;      ///< threads of the step; 0: OpenMP's default (OMP_NUM_THREADS, else all cores)
+  /// Below this much estimated work per thread the step runs on fewer threads (0: always on
+  /// `threads`). The unit is one candidate pair's test: a contact counts 12, a particle 5. The
+  /// scaled mill of 2,000 balls (about 31,000) ran at 0.66x on two threads, that of 6,000 (about
+  /// 102,000) at 1.32x (docs/performance.md, "Cost against the number of balls").
+  std::size_t min_work_per_thread = 30000;
   /// Reorder the store into cell order at every this many neighbour rebuilds (0: never) ...
   int spatial_sort_every_rebuilds = 10;
   /// ... when it holds at least this many particles (smaller stores fit in cache anyway).
@@ -80,9 +85,12 @@ class Simulation {
   const std::vector<std::unique_ptr<Wall>>& walls() const { return walls_; }
   void add_motion(std::unique_ptr<PrescribedMotion> motion);
 
-  /// Threads the step uses (settings().threads, or OpenMP's default; 1 without OpenMP).
+  /// Threads the step may use (settings().threads, or OpenMP's default; 1 without OpenMP).
   int thread_count() const;
   void set_thread_count(int threads);
+  /// Threads the last force pass ran on: at most thread_count(), fewer when the scene gives a
+  /// thread too little work to pay for a parallel region (results do not depend on it).
+  int threads_used() const { return threads_used_; }
   /// Takes effect at the next force evaluation (see SimulationSettings::keep_contact_records).
   void set_keep_contact_records(bool keep) { settings_.keep_contact_records = keep; }
 
@@ -162,7 +170,8 @@ class Simulation {
     std::vector<Group> scratch;
   };
 
-  /// thread_count(), fewer for a small store (results do not depend on it).
+  /// thread_count(), fewer for a light scene: by the estimated work of the last force pass's
+  /// contacts and of the particles (results do not depend on it).
   int threads_for_step() const;
   void start();
   void rebuild_neighbours();
@@ -229,6 +238,8 @@ class Simulation {
   std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of its region here
   std::vector<std::size_t> region_start_;     ///< share s's region: particles [region_start_[s], region_start_[s + 1])
   std::vector<std::size_t> item_cost_;          ///< scratch of plan_work
+  std::size_t work_estimate_ = 0;  ///< the last plan's estimated cost of all pair items (walls included)
+  int threads_used_ = 1;
   std::vector<std::uint32_t> item_first_particle_;  ///< scratch of plan_work
   bool started_ = false;
   bool records_kept_ = true;  ///< whether the last force evaluation kept its contacts in groups_ (true before any)
