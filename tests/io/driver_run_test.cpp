@@ -107,6 +107,9 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
 
   CHECK(summary["run"]["steps"] == 2000);
   CHECK(summary["run"]["completed"] == true);
+  CHECK(summary["run"]["threads"] == scene.simulation->threads_used());
+  CHECK(summary["run"]["threads"] >= 1);
+  CHECK(summary["run"]["threads"] <= scene.simulation->thread_count());
   CHECK(summary["scene"]["stirrer"]["rpm"] == 300);
   CHECK(summary["stirrer"]["blades"].size() == 4);
   // The blades push the falling charge: the drive supplies power, and the window mean is the

@@ -196,6 +196,7 @@ json run_scene(Scene& scene, const RunOptions& options) {
                 {"integrated_particles", p.integrated_count()},
                 {"particle_steps_per_s", wall_s > 0 ? p.size() * double(sim.step_count()) / wall_s : 0.0},
                 {"neighbour_rebuilds", sim.neighbours().rebuild_count()},
+                {"threads", sim.threads_used()},
                 {"completed", error.empty()}};
     if (!error.empty()) s["error"] = error;
     if (blades) {
