@@ -1,6 +1,7 @@
 #include "dem/simulation/simulation.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <sstream>
@@ -20,6 +21,8 @@ namespace {
 constexpr std::size_t candidates_per_item = 1024;
 // A particle's force sum and moves cost about 5 candidate tests (plan_work's unit).
 constexpr std::size_t particle_cost = 5;
+// Particles per task of the force sum.
+constexpr std::size_t particles_per_task = 1024;
 
 int thread_index() {
 #ifdef _OPENMP
@@ -309,6 +312,17 @@ void Simulation::fit_share_buffers() {
     share.force_N.resize(last - first, Vec3::Zero());
     share.torque_N_m.resize(has_torque_ ? last - first : 0, Vec3::Zero());
   }
+  // The shares whose buffers reach each run of particles of the sum (a region and its neighbours).
+  task_shares_.assign((particles_.size() + particles_per_task - 1) / particles_per_task, ShareRange{~0u, 0});
+  for (int r = 0; r < shares; ++r) {
+    const ForceShare& share = shares_[r];
+    if (share.force_N.empty()) continue;
+    const std::size_t last = share.first_particle + share.force_N.size() - 1;
+    for (std::size_t c = share.first_particle / particles_per_task; c <= last / particles_per_task; ++c) {
+      task_shares_[c].first = std::min<std::uint32_t>(task_shares_[c].first, r);
+      task_shares_[c].last = std::max<std::uint32_t>(task_shares_[c].last, r + 1);
+    }
+  }
 }
 
 void Simulation::compute_forces(ThenMove then) {
@@ -346,6 +360,12 @@ void Simulation::compute_forces(ThenMove then) {
     share.missing_wall_particle = ~std::size_t{0};
   }
   bool failed = false;
+  const std::size_t tasks = task_shares_.size();
+  task_summed_.assign(tasks, 0);
+  std::atomic<std::size_t> next_task{0};
+  auto share_failed = [](const ForceShare& s) {
+    return s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
+  };
   auto pass = [&](int t, int team) {
     ThreadState& state = thread_state_[t];
     // Each share is a contiguous run of items (the cells of one part of the bed, so a thread
@@ -362,16 +382,28 @@ void Simulation::compute_forces(ThenMove then) {
         evaluate_item(q, share, state);
       }
     }
+    // While the other threads finish their shares, sum the runs of particles that only this
+    // thread's shares reach. They get the same additions as after the barrier, so the results do
+    // not depend on it, and the thread on the faster core (the two differ by up to 50%: docs/
+    // performance.md, "Two threads") does part of the sum in the time it would wait.
+    for (int s = t; s < shares; s += team) {
+      const ForceShare& share = shares_[s];
+      if (share_failed(share) || share.force_N.empty()) continue;
+      const std::size_t last = share.first_particle + share.force_N.size() - 1;
+      for (std::size_t c = share.first_particle / particles_per_task; c <= last / particles_per_task; ++c)
+        if (task_shares_[c].first == static_cast<std::uint32_t>(s) && task_shares_[c].last == static_cast<std::uint32_t>(s) + 1) {
+          sum_forces(then, c, state);
+          task_summed_[c] = 1;
+        }
+    }
 #pragma omp barrier
 #pragma omp single
-    for (const ForceShare& s : shares_)
-      failed = failed || s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
+    for (const ForceShare& s : shares_) failed = failed || share_failed(s);
     // (the single's implied barrier publishes `failed`)
-    // The sum costs about the same per particle, so each thread takes an equal run of them, not
-    // the regions it filled: a sparse region has more particles per contact, and the other
-    // thread would wait for it at the region's end. (Reading lines the other core wrote costs
-    // more, but less than that wait: docs/performance.md, "Two threads".)
-    if (!failed) sum_forces(then, p.size() * t / team, p.size() * (t + 1) / team, state);
+    // The rest, the runs that several shares reach, run by run as threads come free.
+    if (failed) return;
+    for (std::size_t c; (c = next_task.fetch_add(1, std::memory_order_relaxed)) < tasks;)
+      if (!task_summed_[c]) sum_forces(then, c, state);
   };
   // One thread: no parallel region at all (starting one costs a team allocation per step).
   if (threads == 1) {
@@ -595,8 +627,12 @@ void Simulation::add_loads(const Group& group, ForceShare& share) const {
   }
 }
 
-void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, ThreadState& state) {
+void Simulation::sum_forces(ThenMove then, std::size_t task, ThreadState& state) {
   ParticleStore& p = particles_;
+  const std::size_t first = task * particles_per_task, last = std::min(p.size(), first + particles_per_task);
+  // The shares that reach the run, in share order (the others hold nothing for it).
+  ForceShare* const share_first = shares_.data() + std::min<std::size_t>(task_shares_[task].first, shares_.size());
+  ForceShare* const share_last = shares_.data() + task_shares_[task].last;
   const NeighbourList& list = *neighbours_;
   const double dt = settings_.time_step_s;
   const Vec3 gravity = settings_.gravity_m_per_s2;
@@ -606,7 +642,8 @@ void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, 
     Vec3 force = (has_gravity_ && integrated) ? Vec3(p.mass_kg[k] * gravity) : Vec3::Zero();
     Vec3 moment = Vec3::Zero();
     // In share order, whichever thread filled a share; each buffer is left at zero.
-    for (ForceShare& share : shares_) {
+    for (ForceShare* share_at = share_first; share_at < share_last; ++share_at) {
+      ForceShare& share = *share_at;
       const std::size_t e = k - share.first_particle;  // wraps past the end below the window
       if (e >= share.force_N.size()) continue;
       force += share.force_N[e];
@@ -663,7 +700,7 @@ std::size_t Simulation::memory_bytes() const {
   std::size_t bytes = particles_.memory_bytes() + (neighbours_ ? neighbours_->memory_bytes() : 0) + heap_bytes(groups_) +
                       heap_bytes(shares_) + heap_bytes(prescribed_) + heap_bytes(item_totals_) +
                       heap_bytes(item_contacts_) + heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
-                      heap_bytes(item_first_particle_);
+                      heap_bytes(item_first_particle_) + heap_bytes(task_shares_) + heap_bytes(task_summed_);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_) bytes += g.memory_bytes();
   for (const ThreadState& s : thread_state_) {

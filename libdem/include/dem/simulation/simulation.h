@@ -94,7 +94,9 @@ class Simulation {
   /// Takes effect at the next force evaluation (see SimulationSettings::keep_contact_records).
   void set_keep_contact_records(bool keep) { settings_.keep_contact_records = keep; }
 
-  /// Advances one step of settings().time_step_s.
+  /// Advances one step of settings().time_step_s. Throws InputError or SimulationError on a fault
+  /// (no interaction for a touching pair, a wall that fails); the particles are then left part-way
+  /// through the step.
   void step();
   double time_s() const { return time_s_; }
   std::uint64_t step_count() const { return step_count_; }
@@ -203,8 +205,8 @@ class Simulation {
   void require_contact_records() const;
   /// Adds the forces and torques of a group's evaluated contacts to a share's buffer.
   void add_loads(const Group& group, ForceShare& share) const;
-  /// Sums the shares of particles [first, last), then moves them.
-  void sum_forces(ThenMove then, std::size_t first, std::size_t last, ThreadState& state);
+  /// Sums the shares of one run of particles (particles_per_task of them), then moves them.
+  void sum_forces(ThenMove then, std::size_t task, ThreadState& state);
   /// Runs of items, each with its buffer: at least two, so that one thread and two add the same way.
   int force_shares() const { return std::max(2, thread_count()); }
   std::size_t group_index(std::size_t item, int interaction) const { return item * interactions_.size() + interaction; }
@@ -238,6 +240,11 @@ class Simulation {
   std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of its region here
   std::vector<std::size_t> region_start_;     ///< share s's region: particles [region_start_[s], region_start_[s + 1])
   std::vector<std::size_t> item_cost_;          ///< scratch of plan_work
+  struct ShareRange {
+    std::uint32_t first, last;  ///< shares [first, last); first > last: none
+  };
+  std::vector<ShareRange> task_shares_;      ///< by run of particles of the sum: the shares that reach it
+  std::vector<std::uint8_t> task_summed_;    ///< by run: summed before the barrier
   std::size_t work_estimate_ = 0;  ///< the last plan's estimated cost of all pair items (walls included)
   int threads_used_ = 1;
   std::vector<std::uint32_t> item_first_particle_;  ///< scratch of plan_work
