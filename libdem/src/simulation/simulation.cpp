@@ -222,6 +222,7 @@ void Simulation::plan_work() {
   // still in cache when its law runs, and independent of the number of threads.
   const std::vector<PairCandidate>& pairs = neighbours_->pairs();
   const std::size_t n = particles_.size();
+  const std::size_t last_pair_items = pair_items_;  // of the last pass, whose item_totals_ are still here
   items_.clear();
   for (std::size_t b = 0; b < pairs.size(); b += candidates_per_item)
     items_.push_back({-1, b, std::min(pairs.size(), b + candidates_per_item)});
@@ -230,18 +231,18 @@ void Simulation::plan_work() {
 
   // Estimated cost per pair item, in candidate tests. From the profile of the reference case: a
   // contact (kinematics, law, loads) costs about 12 tests, a wall candidate (nearest point) 5.
-  // The contacts of the last pass stand in for this one's. (The sum and move of the particles
-  // comes after a barrier and is split by particle count.)
+  // The contacts of the last pass stand in for this one's, when it had as many pair items. (The
+  // sum and move of the particles come after the items and are balanced on their own.)
   constexpr std::size_t contact_cost = 12, wall_candidate_cost = 5;
   std::vector<std::size_t>& cost = item_cost_;
   cost.resize(pair_items_);
-  const bool known = item_contacts_.size() == pair_items_;
+  const bool known = last_pair_items == pair_items_ && item_totals_.size() >= pair_items_;
   // An item's region starts at its first particle (the list is in cell order, so it grows along
   // the items; kept non-decreasing where a move since the last sort breaks that).
   std::vector<std::uint32_t>& start = item_first_particle_;
   start.resize(pair_items_);
   for (std::size_t q = 0; q < pair_items_; ++q) {
-    cost[q] = items_[q].end - items_[q].begin + (known ? contact_cost * item_contacts_[q] : 0);
+    cost[q] = items_[q].end - items_[q].begin + (known ? contact_cost * item_totals_[q].pair_contacts : 0);
     start[q] = std::max(pairs[items_[q].begin].i, q == 0 ? 0u : start[q - 1]);
   }
   // Wall candidates (each list in index order) count with the item whose region holds them.
@@ -433,9 +434,6 @@ void Simulation::compute_forces(ThenMove then) {
                        walls_[s.missing_wall]->name() + ")");
   }
   for (const ThreadState& s : thread_state_) rebuild_due_ = rebuild_due_ || s.moved_too_far;
-  // What the next plan estimates its items' cost from.
-  item_contacts_.resize(pair_items_);
-  for (std::size_t q = 0; q < pair_items_; ++q) item_contacts_[q] = item_totals_[q].pair_contacts;
   totals_valid_ = false;
   force_time_s_ = time_s_;
 }
@@ -699,7 +697,7 @@ double Simulation::gravitational_energy_J() const {
 std::size_t Simulation::memory_bytes() const {
   std::size_t bytes = particles_.memory_bytes() + (neighbours_ ? neighbours_->memory_bytes() : 0) + heap_bytes(groups_) +
                       heap_bytes(shares_) + heap_bytes(prescribed_) + heap_bytes(item_totals_) +
-                      heap_bytes(item_contacts_) + heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
+                      heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
                       heap_bytes(item_first_particle_) + heap_bytes(task_shares_) + heap_bytes(task_summed_);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_) bytes += g.memory_bytes();

@@ -229,8 +229,7 @@ class Simulation {
   std::size_t rebuilds_since_sort_ = 0;
   std::vector<WorkItem> items_;
   std::size_t pair_items_ = 0;  ///< items_[0, pair_items_) are pair chunks, the rest wall chunks
-  std::vector<ContactTotals> item_totals_;   ///< by item, of the last force pass
-  std::vector<std::size_t> item_contacts_;   ///< touching contacts of each pair item at the last force pass
+  std::vector<ContactTotals> item_totals_;   ///< by item, of the last force pass (the next plan's estimate)
   struct IndexRange {
     std::uint32_t first, last;  ///< particles [first, last]
   };
