@@ -78,14 +78,15 @@ void BM_step_contact_records(benchmark::State& state) {
   time_steps(state, s);
 }
 
-/// The step of the study's law on packings of 2,000 to 500,000 balls (first argument), on 1 or 2
-/// threads (second): the same structure (contacts per ball) at every size, so that the cost per
-/// particle-step shows what the size alone does. Run with --benchmark_enable_random_interleaving
-/// to compare the thread counts side by side.
+/// The dense packing of n balls with the study's law, built once per n.
 PackedScene& sized_scene(std::size_t n) {
   return cached(n, [n] { return std::make_unique<PackedScene>(n, LawCase::hertz_ratio); });
 }
 
+/// The step of the study's law on packings of 2,000 to 500,000 balls (first argument), on 1 or 2
+/// threads (second): the same structure (contacts per ball) at every size, so that the cost per
+/// particle-step shows what the size alone does. Run with --benchmark_enable_random_interleaving
+/// to compare the thread counts side by side.
 void BM_step_size(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   PackedScene& s = sized_scene(n);

@@ -239,6 +239,7 @@ class Simulation {
   std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of its region here
   std::vector<std::size_t> region_start_;     ///< share s's region: particles [region_start_[s], region_start_[s + 1])
   std::vector<std::size_t> item_cost_;          ///< scratch of plan_work
+  std::vector<std::uint32_t> item_first_particle_;  ///< scratch of plan_work
   struct ShareRange {
     std::uint32_t first, last;  ///< shares [first, last); first > last: none
   };
@@ -246,7 +247,6 @@ class Simulation {
   std::vector<std::uint8_t> task_summed_;    ///< by run: summed before the barrier
   std::size_t work_estimate_ = 0;  ///< the last plan's estimated cost of all pair items (walls included)
   int threads_used_ = 1;
-  std::vector<std::uint32_t> item_first_particle_;  ///< scratch of plan_work
   bool started_ = false;
   bool records_kept_ = true;  ///< whether the last force evaluation kept its contacts in groups_ (true before any)
   bool has_gravity_ = false;
