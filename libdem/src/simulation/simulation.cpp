@@ -194,10 +194,21 @@ void Simulation::kick_drift_half() {
     return check && list.moved_too_far(static_cast<std::uint32_t>(k), p.position_m[k]);
   };
   bool moved = !check;
-  const int threads = threads_for_step();
+  const int threads = threads_for_step(), shares = force_shares();
   if (threads == 1) {
     for (std::size_t k = 0; k < n; ++k) moved = move(k) || moved;
-  } else {
+  } else if (region_start_.size() == std::size_t(shares) + 1 && region_start_.back() == n) {
+    // Each thread moves the regions of the shares it ran in the last force pass (thread t runs
+    // shares t, t + team, ...): their particles are in its core's cache, and the next pass runs
+    // them there again. Halves by count would send the particles between the two boundaries
+    // from core to core twice a step.
+#pragma omp parallel num_threads(threads) reduction(|| : moved)
+    {
+      const int t = thread_index(), team = team_size();
+      for (int s = t; s < shares; s += team)
+        for (std::size_t k = region_start_[s]; k < region_start_[s + 1]; ++k) moved = move(k) || moved;
+    }
+  } else {  // no plan for this store yet
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(|| : moved)
     for (std::size_t k = 0; k < n; ++k) moved = move(k) || moved;
   }

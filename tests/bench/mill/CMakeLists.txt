@@ -3,3 +3,16 @@
 add_executable(dem_mill_bench mill_bench.cpp)
 target_link_libraries(dem_mill_bench PRIVATE dem::io)
 target_compile_options(dem_mill_bench PRIVATE -Wall -Wextra)
+
+# The in-run speed-up mode: 41 steps (one untimed, then blocks of 10) are two pairs of blocks on
+# 1 and 2 threads (the lattice's candidates are work enough for two); one thread is refused.
+add_test(NAME mill_bench.speedup_blocks
+         COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 2 --steps 41
+                 --speedup-blocks 10)
+set_tests_properties(mill_bench.speedup_blocks PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"threads\": 2,.*\"block_pairs\": 2, \"threads_used\": 2, \"speedup_median\": [0-9]")
+add_test(NAME mill_bench.speedup_blocks_needs_threads
+         COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 1 --steps 40
+                 --speedup-blocks 10)
+set_tests_properties(mill_bench.speedup_blocks_needs_threads PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--speedup-blocks needs --threads T with T >= 2")

@@ -3,7 +3,7 @@
 //
 //   dem_mill_bench SCENE.json [--set key.path=value ...] [--threads T] [--steps N]
 //                  [--split-at STEP] [--state FILE] [--write-state FILE] [--driver DIR]
-//                  [--contact-records]
+//                  [--contact-records] [--speedup-blocks B]
 //
 // --threads T     threads of the step (default: OpenMP's default, OMP_NUM_THREADS)
 // --steps N       steps to run (default: the scene's duration / dt)
@@ -15,7 +15,13 @@
 // --contact-records  keep every step's contact records (SimulationSettings::keep_contact_records;
 //                 the driver always does, for its energy ledger); without it the bare steps keep
 //                 none, as nothing reads them
+// --speedup-blocks B  the speed-up of --threads T over one thread within this one run: blocks of
+//                 B steps on 1 and on T threads in turn (pairs, the order swapped from pair to
+//                 pair), after one untimed step (the first neighbour build), --steps in all. The machine's speed drifts by up to 50% within
+//                 minutes; two blocks a fraction of a second apart see the same phase, so the
+//                 median of the pairs' ratios is steadier than separate runs' times.
 // Prints one JSON object: wall times, ns per particle-step, contacts, rebuilds, memory per ball.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -51,7 +57,7 @@ struct Options {
   std::vector<std::string> overrides;
   bool contact_records = false;
   int threads = 0;
-  long long steps = -1, split_at = -1;
+  long long steps = -1, split_at = -1, speedup_blocks = 0;
 };
 
 Options parse(int argc, char** argv) {
@@ -70,11 +76,15 @@ Options parse(int argc, char** argv) {
     else if (a == "--write-state") o.state_out = value();
     else if (a == "--driver") o.driver_dir = value();
     else if (a == "--contact-records") o.contact_records = true;
+    else if (a == "--speedup-blocks") o.speedup_blocks = std::stoll(value());
     else if (!a.empty() && a[0] == '-') throw dem::InputError("unknown option '" + a + "'");
     else if (o.scene_path.empty()) o.scene_path = a;
     else throw dem::InputError("more than one scene file given");
   }
   if (o.scene_path.empty()) throw dem::InputError("no scene file given");
+  if (o.speedup_blocks < 0) throw dem::InputError("--speedup-blocks " + std::to_string(o.speedup_blocks) + ": must be > 0");
+  if (o.speedup_blocks > 0 && (o.threads < 2 || !o.driver_dir.empty() || o.split_at > 0))
+    throw dem::InputError("--speedup-blocks needs --threads T with T >= 2, and neither --driver nor --split-at");
   return o;
 }
 
@@ -102,9 +112,30 @@ int run(const Options& o) {
   const long long steps = o.steps >= 0 ? o.steps : std::llround(scene.duration_s / dt);
   const std::size_t n = sim.particles().size();
 
+  // Block pairs of --speedup-blocks: seconds on one thread and on o.threads, and the threads used.
+  std::vector<double> one_thread_s, threads_s;
+  int threads_used = 0;
+  auto timed_block = [&](int threads) {
+    sim.set_thread_count(threads);
+    const auto t0 = Clock::now();
+    for (long long s = 0; s < o.speedup_blocks; ++s) sim.step();
+    if (threads > 1) threads_used = std::max(threads_used, sim.threads_used());
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+
   const auto start = Clock::now();
   auto split_time = start;
-  if (!o.driver_dir.empty()) {
+  if (o.speedup_blocks > 0) {
+    sim.step();  // the first neighbour build, outside the blocks
+    for (long long pair = 0; (pair + 1) * 2 * o.speedup_blocks < steps; ++pair) {
+      const bool one_first = pair % 2 == 0;
+      const double a = timed_block(one_first ? 1 : o.threads), b = timed_block(one_first ? o.threads : 1);
+      one_thread_s.push_back(one_first ? a : b);
+      threads_s.push_back(one_first ? b : a);
+    }
+    if (one_thread_s.empty()) throw dem::InputError("--steps must be more than 2 x --speedup-blocks");
+    sim.set_thread_count(o.threads);
+  } else if (!o.driver_dir.empty()) {
     dem::io::run_scene(scene, {o.driver_dir, false});
   } else {
     for (long long s = 1; s <= steps; ++s) {
@@ -135,6 +166,21 @@ int run(const Options& o) {
     json += fmt::format(
         ", \"split_at\": {}, \"first_wall_s\": {:.6g}, \"second_wall_s\": {:.6g}, \"second_ns_per_particle_step\": {:.5g}",
         o.split_at, first_s, second_s, 1e9 * second_s / (double(n) * double(steps - o.split_at)));
+  }
+  if (!one_thread_s.empty()) {
+    std::vector<double> ratio;
+    for (std::size_t k = 0; k < one_thread_s.size(); ++k) ratio.push_back(one_thread_s[k] / threads_s[k]);
+    auto quantile = [](std::vector<double> v, double q) {
+      std::sort(v.begin(), v.end());
+      return v[static_cast<std::size_t>(q * double(v.size() - 1) + 0.5)];
+    };
+    const double per_step = 1e9 / (double(n) * double(o.speedup_blocks));
+    json += fmt::format(
+        ", \"speedup_blocks\": {}, \"block_pairs\": {}, \"threads_used\": {}, \"speedup_median\": {:.4g}, "
+        "\"speedup_q1\": {:.4g}, \"speedup_q3\": {:.4g}, \"one_thread_ns_per_particle_step_median\": {:.5g}, "
+        "\"threads_ns_per_particle_step_median\": {:.5g}",
+        o.speedup_blocks, ratio.size(), threads_used, quantile(ratio, 0.5), quantile(ratio, 0.25), quantile(ratio, 0.75),
+        per_step * quantile(one_thread_s, 0.5), per_step * quantile(threads_s, 0.5));
   }
   std::cout << json << "}" << std::endl;
   return 0;
