@@ -2,7 +2,8 @@
 """libdem beside LIGGGHTS 3.8 on the stirred-mill reference case, in one run, alternating.
 
     liggghts_compare.py BUILD_DIR [--work DIR] [--steps N] [--reps R] [--state FILE]
-                        [--settle-steps S] [--skin M] [--full] [--paired P] [--json OUT.json]
+                        [--settle-steps S] [--skin M] [--full] [--paired P] [--balance-by-time]
+                        [--json OUT.json]
 
 Both codes run the same scene (../shared/bench/liggghts/in.mill.liggghts and
 tests/bench/mill_liggghts_law.json: Hertz-Mindlin, restitution 0.051, dt 2e-6 s, skin 0.6 mm) from the
@@ -23,6 +24,9 @@ cores differ in speed by up to 30% and its speed drifts by up to 50% within minu
 after the other compare machine phases as much as codes; in a pair both codes see the same phase
 and the geometric mean of its two ratios cancels the cores' difference. (They share the memory
 bandwidth while they run.)
+
+--balance-by-time adds libdem on 2 cores with the force pass split by the threads' measured speed
+(dem_mill_bench --balance-by-time; no longer bitwise the same as one thread), beside the default.
 
 --full also runs the whole case from the lattice (100,000 steps, 0.2 s) once per code and core
 count and reports the whole-run rate and that of its second half (0.1-0.2 s, the dense phase).
@@ -173,6 +177,8 @@ def main():
     ap.add_argument("--skin", type=float, default=0.0006, help="neighbour skin of both codes, m")
     ap.add_argument("--full", action="store_true")
     ap.add_argument("--json", type=pathlib.Path)
+    ap.add_argument("--balance-by-time", action="store_true",
+                    help="also libdem on 2 cores with the force pass split by the threads' measured speed")
     ap.add_argument("--paired", type=int, default=0, metavar="P",
                     help="also P pairs of one-core runs of LIGGGHTS and libdem at the same time, one per core")
     args = ap.parse_args()
@@ -199,6 +205,9 @@ def main():
     cases = [("LIGGGHTS 3.8", "liggghts", 1), ("LIGGGHTS 3.8", "liggghts", 2),
              ("libdem, LIGGGHTS' law", "mindlin", 1), ("libdem, LIGGGHTS' law", "mindlin", 2),
              ("libdem, study's law", "study", 1), ("libdem, study's law", "study", 2)]
+    if args.balance_by_time:
+        cases += [("libdem, LIGGGHTS' law, split by speed", "mindlin+balance", 2),
+                  ("libdem, study's law, split by speed", "study+balance", 2)]
     times = {(c[1], c[2]): [] for c in cases}
     details = {}
     for rep in range(args.reps):
@@ -207,8 +216,9 @@ def main():
             if code == "liggghts":
                 t, _ = time_liggghts(work, cores, args.steps, "dense.data", args.skin)
             else:
-                t, details[(code, cores)] = time_libdem(build, mindlin if code == "mindlin" else study, cores, args.steps,
-                                                        args.skin, state)
+                law, _, balance = code.partition("+")
+                t, details[(code, cores)] = time_libdem(build, mindlin if law == "mindlin" else study, cores, args.steps,
+                                                        args.skin, state, ["--balance-by-time"] if balance else [])
             times[(code, cores)].append(t)
             print(f"rep {rep + 1}: {name}, {cores} core(s): {1e3 * t / args.steps:.3f} ms/step", flush=True)
 
@@ -220,7 +230,7 @@ def main():
     for name, code, cores in cases:
         t = med[(code, cores)] / args.steps
         ratio = med[("liggghts", cores)] / med[(code, cores)]
-        speedup = med[(code, 1)] / med[(code, 2)] if cores == 2 else None
+        speedup = med[(code.partition("+")[0], 1)] / med[(code, 2)] if cores == 2 else None
         row = {"code": name, "law": code, "cores": cores, "ms_per_step": 1e3 * t,
                "ns_per_particle_step_per_core": 1e9 * t * cores / PARTICLES, "particle_steps_per_s": PARTICLES / t,
                "ratio_vs_liggghts": ratio, "speedup_2_cores": speedup, "samples_s": times[(code, cores)]}
@@ -247,8 +257,9 @@ def main():
                 cpu = [float(m.group(2)) for m in re.finditer(r"^\s*(50000|100000)\s+\S+\s+\S+\s+(\S+)", out, re.M)]
                 second = cpu[1] - cpu[0] if len(cpu) == 2 else None
             else:
-                t, res = time_libdem(build, mindlin if code == "mindlin" else study, cores, 100000, args.skin,
-                                     extra=["--split-at", "50000"])
+                law, _, balance = code.partition("+")
+                t, res = time_libdem(build, mindlin if law == "mindlin" else study, cores, 100000, args.skin,
+                                     extra=["--split-at", "50000"] + (["--balance-by-time"] if balance else []))
                 second = res.get("second_wall_s")
             entry = {"code": name, "law": code, "cores": cores, "whole_run_s": t, "second_half_s": second}
             full.append(entry)

@@ -36,7 +36,8 @@ struct Outcome {
 /// 2,600 balls of 1.5 mm in a pot of 30 mm radius: a simple cubic lattice pressed by 1 um at
 /// every contact (and onto the floor), with random velocities and spins, around a blade of 9
 /// prescribed balls turning at 600 rpm.
-std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, bool records = true) {
+std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, bool records = true,
+                                            bool balance_by_time = false) {
   ContactLawSpec law;
   law.normal.incremental = true;
   law.tangential = {TangentialModel::linear_ratio, 0.2};
@@ -47,6 +48,7 @@ std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, 
   settings.spatial_sort_every_rebuilds = 2;
   settings.spatial_sort_min_particles = 1000;
   settings.keep_contact_records = records;
+  settings.balance_threads_by_time = balance_by_time;
   settings.min_work_per_thread = 0;  // a light scene, on every thread asked for
   auto sim = test::one_material(settings, law);
   test::add_pot(*sim, 0.03, 0.1);
@@ -69,8 +71,8 @@ std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, 
   return sim;
 }
 
-Outcome run(int threads, Integrator integrator, int steps, bool records = true) {
-  auto sim = mill_like_scene(threads, integrator, records);
+Outcome run(int threads, Integrator integrator, int steps, bool records = true, bool balance_by_time = false) {
+  auto sim = mill_like_scene(threads, integrator, records, balance_by_time);
   for (int s = 0; s < steps; ++s) sim->step();
 
   Outcome out;
@@ -137,14 +139,34 @@ TEST_CASE("Threads: 3 threads (3 shares, on a team of 2) add the same forces in 
   CHECK(worst_m < 1e-9);
 }
 
+TEST_CASE("Threads: split by measured speed, two threads stay within round-off of one", "[simulation][threads]") {
+  // The split follows the threads' timing, so where it falls, and the order of a particle's
+  // additions with it, changes from step to step: the state drifts from the one-thread run by
+  // round-off, which the contacts amplify, but stays far below a ball's size.
+  const Outcome one = run(1, Integrator::velocity_verlet, 300),
+                balanced = run(2, Integrator::velocity_verlet, 300, true, true);
+  REQUIRE(balanced.threads_used == 2);
+  CHECK(balanced.rebuilds == one.rebuilds);
+  CHECK(balanced.totals.pair_contacts == one.totals.pair_contacts);
+  double worst_m = 0.0;
+  for (std::size_t k = 0; k < one.x.size(); ++k) worst_m = std::max(worst_m, (balanced.x[k] - one.x[k]).norm());
+  CHECK(worst_m < 1e-9);
+  // The contacts carry the same forces, to round-off.
+  CHECK(std::abs(balanced.contact_force_sum_N - one.contact_force_sum_N) <= 1e-9 * std::abs(one.contact_force_sum_N));
+}
+
 TEST_CASE("Threads: every particle's force and torque is the sum of its contacts' records", "[simulation][threads]") {
   // The force pass adds each contact into the buffer of its share, which covers only the particles
   // the share's items reach; the sum adds the buffers that cover a particle. Summed here instead in
   // one loop over the kept contact records, particle by particle: a contact lost or added twice by
   // a share's window, its region or the sum would show as a difference of a whole contact force.
-  for (int threads : {1, 2, 3}) {
-    INFO(threads << " threads");
-    auto sim = mill_like_scene(threads, Integrator::velocity_verlet);
+  struct Case {
+    int threads;
+    bool balance_by_time;
+  };
+  for (const Case c : {Case{1, false}, Case{2, false}, Case{3, false}, Case{2, true}}) {
+    INFO(c.threads << " threads" << (c.balance_by_time ? ", split by measured speed" : ""));
+    auto sim = mill_like_scene(c.threads, Integrator::velocity_verlet, true, c.balance_by_time);
     for (int s = 0; s < 200; ++s) sim->step();  // past rebuilds and a spatial sort
     REQUIRE(sim->neighbours().rebuild_count() >= 3);
     const ParticleStore& p = sim->particles();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <sstream>
@@ -272,9 +273,23 @@ void Simulation::plan_work() {
   item_split_[0] = 0;
   std::size_t done = 0;
   int s = 1;
-  for (std::size_t q = 0; q < pair_items_; ++q) {
-    while (s < shares && done * shares >= total * s) item_split_[s++] = q;
-    done += cost[q];
+  if (settings_.balance_threads_by_time && share_speed_.size() == std::size_t(shares)) {
+    // Each share the part of the work its thread gets through in the time the others take.
+    double speed_sum = 0.0;
+    for (double v : share_speed_) speed_sum += v;
+    double target = double(total) * share_speed_[0] / speed_sum;
+    for (std::size_t q = 0; q < pair_items_; ++q) {
+      for (; s < shares && double(done) >= target; ++s) {
+        item_split_[s] = q;
+        target += double(total) * share_speed_[s] / speed_sum;
+      }
+      done += cost[q];
+    }
+  } else {
+    for (std::size_t q = 0; q < pair_items_; ++q) {
+      while (s < shares && done * shares >= total * s) item_split_[s++] = q;
+      done += cost[q];
+    }
   }
   region_start_.assign(shares + 1, n);
   region_start_[0] = 0;
@@ -297,6 +312,25 @@ void Simulation::plan_work() {
     }
   }
   wall_item_split_[shares] = items_.size();
+}
+
+void Simulation::update_share_speeds() {
+  // Share s ran on thread s (one share per thread). Averaged over about the last five steps:
+  // one step's times move with the machine's interrupts.
+  const std::size_t shares = shares_.size();
+  std::vector<double> speed(shares);
+  double mean = 0.0;
+  for (std::size_t s = 0; s < shares; ++s) {
+    double work = 0.0;
+    for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) work += double(item_cost_[q]);
+    speed[s] = work / std::max(thread_state_[s].share_s, 1e-9);
+    mean += speed[s] / double(shares);
+  }
+  if (!(mean > 0.0)) return;
+  const bool first = share_speed_.size() != shares;
+  share_speed_.resize(shares, 1.0);
+  for (std::size_t s = 0; s < shares; ++s)
+    share_speed_[s] = first ? speed[s] / mean : 0.8 * share_speed_[s] + 0.2 * speed[s] / mean;
 }
 
 void Simulation::fit_share_buffers() {
@@ -378,8 +412,10 @@ void Simulation::compute_forces(ThenMove then) {
   auto share_failed = [](const ForceShare& s) {
     return s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
   };
+  const bool timed = settings_.balance_threads_by_time && threads == shares;
   auto pass = [&](int t, int team) {
     ThreadState& state = thread_state_[t];
+    const auto items_start = std::chrono::steady_clock::now();
     // Each share is a contiguous run of items (the cells of one part of the bed, so a thread
     // writes its own cache lines), of about equal estimated cost: equal numbers of candidates
     // would give one share the dense bottom of a bed and the other its sparse top.
@@ -394,6 +430,7 @@ void Simulation::compute_forces(ThenMove then) {
         evaluate_item(q, share, state);
       }
     }
+    if (timed) state.share_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - items_start).count();
     // While the other threads finish their shares, sum the runs of particles that only this
     // thread's shares reach. They get the same additions as after the barrier, so the results do
     // not depend on it, and the thread on the faster core (the two differ by up to 50%: docs/
@@ -424,6 +461,7 @@ void Simulation::compute_forces(ThenMove then) {
 #pragma omp parallel num_threads(threads)
     pass(thread_index(), team_size());
   }
+  if (timed) update_share_speeds();
   if (failed)  // the buffers must be zero for the next step
     for (ForceShare& share : shares_) {
       std::fill(share.force_N.begin(), share.force_N.end(), Vec3::Zero());

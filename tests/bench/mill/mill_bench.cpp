@@ -3,7 +3,7 @@
 //
 //   dem_mill_bench SCENE.json [--set key.path=value ...] [--threads T] [--steps N]
 //                  [--split-at STEP] [--state FILE] [--write-state FILE] [--driver DIR]
-//                  [--contact-records] [--speedup-blocks B]
+//                  [--contact-records] [--balance-by-time] [--speedup-blocks B]
 //
 // --threads T     threads of the step (default: OpenMP's default, OMP_NUM_THREADS)
 // --steps N       steps to run (default: the scene's duration / dt)
@@ -15,6 +15,8 @@
 // --contact-records  keep every step's contact records (SimulationSettings::keep_contact_records;
 //                 the driver always does, for its energy ledger); without it the bare steps keep
 //                 none, as nothing reads them
+// --balance-by-time  split the force pass by the threads' measured speed
+//                 (SimulationSettings::balance_threads_by_time; results then depend on timing)
 // --speedup-blocks B  the speed-up of --threads T over one thread within this one run: blocks of
 //                 B steps on 1 and on T threads in turn (pairs, the order swapped from pair to
 //                 pair), after one untimed step (the first neighbour build), --steps in all. The machine's speed drifts by up to 50% within
@@ -55,7 +57,7 @@ std::pair<long, long> resident_kB() {
 struct Options {
   std::string scene_path, state_in, state_out, driver_dir;
   std::vector<std::string> overrides;
-  bool contact_records = false;
+  bool contact_records = false, balance_by_time = false;
   int threads = 0;
   long long steps = -1, split_at = -1, speedup_blocks = 0;
 };
@@ -76,6 +78,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--write-state") o.state_out = value();
     else if (a == "--driver") o.driver_dir = value();
     else if (a == "--contact-records") o.contact_records = true;
+    else if (a == "--balance-by-time") o.balance_by_time = true;
     else if (a == "--speedup-blocks") o.speedup_blocks = std::stoll(value());
     else if (!a.empty() && a[0] == '-') throw dem::InputError("unknown option '" + a + "'");
     else if (o.scene_path.empty()) o.scene_path = a;
@@ -107,6 +110,7 @@ int run(const Options& o) {
   dem::Simulation& sim = *scene.simulation;
   if (o.threads > 0) sim.set_thread_count(o.threads);
   sim.set_keep_contact_records(o.contact_records);  // run_scene turns them on for its ledger
+  sim.set_balance_threads_by_time(o.balance_by_time);
   if (!o.state_in.empty()) load_state(sim.particles(), o.state_in);
   const double dt = sim.settings().time_step_s;
   const long long steps = o.steps >= 0 ? o.steps : std::llround(scene.duration_s / dt);
@@ -150,12 +154,14 @@ int run(const Options& o) {
   const auto [peak_kB, now_kB] = resident_kB();
   const dem::ContactTotals& c = sim.contact_totals();
   std::string json = fmt::format(
-      "{{\"particles\": {}, \"steps\": {}, \"threads\": {}, \"driver\": {}, \"contact_records\": {}, \"wall_s\": {:.6g}, "
+      "{{\"particles\": {}, \"steps\": {}, \"threads\": {}, \"driver\": {}, \"contact_records\": {}, "
+      "\"balance_by_time\": {}, \"wall_s\": {:.6g}, "
       "\"ns_per_particle_step\": {:.5g}, \"particle_steps_per_s\": {:.5g}, \"neighbour_rebuilds\": {}, "
       "\"pair_candidates\": {}, \"pair_contacts\": {}, \"wall_contacts\": {}, \"library_bytes_per_ball\": {:.1f}, "
       "\"store_bytes_per_ball\": {:.1f}, \"neighbour_list_bytes_per_ball\": {:.1f}, \"peak_rss_bytes_per_ball\": {:.1f}",
       n, sim.step_count(), sim.thread_count(), o.driver_dir.empty() ? "false" : "true",
-      sim.settings().keep_contact_records ? "true" : "false", wall_s,
+      sim.settings().keep_contact_records ? "true" : "false", sim.settings().balance_threads_by_time ? "true" : "false",
+      wall_s,
       1e9 * wall_s / (double(n) * double(sim.step_count())), double(n) * double(sim.step_count()) / wall_s,
       sim.neighbours().rebuild_count(), sim.neighbours().pairs().size(), c.pair_contacts, c.wall_contacts,
       double(sim.memory_bytes()) / double(n), double(sim.particles().memory_bytes()) / double(n),

@@ -11,7 +11,8 @@
 // store each), each with its own force buffer over the particles it reaches, summed in share
 // order; so a run gives bitwise the same results with 1 and 2
 // threads (tests/unit/threads_determinism_test), and with T > 2 threads it sums T shares (the
-// same forces, added in another order). At a neighbour rebuild the simulation may reorder the
+// same forces, added in another order). SimulationSettings::balance_threads_by_time trades that
+// for a split by the threads' measured speed. At a neighbour rebuild the simulation may reorder the
 // particle store into cell order (spatial sort, SimulationSettings::spatial_sort_*): hold stable
 // ids, not dense indices, across steps.
 #include <algorithm>
@@ -42,6 +43,13 @@ struct SimulationSettings {
   /// scaled mill of 2,000 balls (about 31,000) ran at 0.66x on two threads, that of 6,000 (about
   /// 102,000) at 1.32x (docs/performance.md, "Cost against the number of balls").
   std::size_t min_work_per_thread = 30000;
+  /// Split the force pass between the threads by their measured speed over the last steps, not
+  /// by estimated work alone, so that on cores of different speeds they finish together. The
+  /// split then depends on timing, and with it the order in which a particle's forces are
+  /// added: a run differs from the one-thread run, and from itself, by round-off (which grows
+  /// along a trajectory like any perturbation). False: the split is by estimated work, and a run
+  /// is bitwise the same on one and two threads.
+  bool balance_threads_by_time = false;
   /// Reorder the store into cell order at every this many neighbour rebuilds (0: never) ...
   int spatial_sort_every_rebuilds = 10;
   /// ... when it holds at least this many particles (smaller stores fit in cache anyway).
@@ -91,6 +99,8 @@ class Simulation {
   /// Threads the last force pass ran on: at most thread_count(), fewer when the scene gives a
   /// thread too little work to pay for a parallel region (results do not depend on it).
   int threads_used() const { return threads_used_; }
+  /// Takes effect at the next force evaluation (see SimulationSettings::balance_threads_by_time).
+  void set_balance_threads_by_time(bool balance) { settings_.balance_threads_by_time = balance; }
   /// Takes effect at the next force evaluation (see SimulationSettings::keep_contact_records).
   void set_keep_contact_records(bool keep) { settings_.keep_contact_records = keep; }
 
@@ -165,6 +175,7 @@ class Simulation {
   /// One thread's scratch in the force pass, and whether a particle it moved left the skin.
   struct ThreadState {
     bool moved_too_far = false;
+    double share_s = 0.0;  ///< seconds of the last pass's items (with balance_threads_by_time)
     std::vector<std::uint32_t> touching_candidates;  ///< scratch of gather_pair_contacts
     std::vector<std::uint32_t> wall_indices;
     std::vector<WallPoint> wall_points;
@@ -191,6 +202,8 @@ class Simulation {
   void plan_work();
   /// The lowest and highest particle index of each pair item, kept until the next rebuild.
   void refresh_pair_item_reach();
+  /// With balance_threads_by_time: the threads' speeds in the last pass, into share_speed_.
+  void update_share_speeds();
   /// Sizes each share's buffer to the particles its items reach.
   void fit_share_buffers();
   /// The groups an item fills, one per interaction: its records, or the thread's scratch.
@@ -238,7 +251,10 @@ class Simulation {
   std::vector<std::size_t> item_split_;      ///< share s has items_[item_split_[s], item_split_[s + 1]) ...
   std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of its region here
   std::vector<std::size_t> region_start_;     ///< share s's region: particles [region_start_[s], region_start_[s + 1])
-  std::vector<std::size_t> item_cost_;          ///< scratch of plan_work
+  std::vector<std::size_t> item_cost_;          ///< of the last plan, by pair item
+  /// With balance_threads_by_time, by share: estimated work per second of the thread that ran
+  /// it, averaged over the last steps (mean 1); empty until a pass has run on force_shares() threads.
+  std::vector<double> share_speed_;
   std::vector<std::uint32_t> item_first_particle_;  ///< scratch of plan_work
   struct ShareRange {
     std::uint32_t first, last;  ///< shares [first, last); first > last: none
