@@ -7,7 +7,8 @@
 // same forces added in another order, equal to round-off. And since 1 and 2 threads would agree
 // even if both lost a contact the same way, every particle's force and torque is checked against
 // the sum of the kept contact records (with 1, 2 and 3 threads). Without contact records (each
-// thread's scratch batch reused item after item) the run is bitwise the same again.
+// thread's scratch batch reused item after item) the run is bitwise the same again. Split by the
+// threads' measured speed (balance_threads_by_time), two threads stay within round-off of one.
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -19,9 +19,10 @@
 //                 (SimulationSettings::balance_threads_by_time; results then depend on timing)
 // --speedup-blocks B  the speed-up of --threads T over one thread within this one run: blocks of
 //                 B steps on 1 and on T threads in turn (pairs, the order swapped from pair to
-//                 pair), after one untimed step (the first neighbour build), --steps in all. The machine's speed drifts by up to 50% within
-//                 minutes; two blocks a fraction of a second apart see the same phase, so the
-//                 median of the pairs' ratios is steadier than separate runs' times.
+//                 pair), after one untimed step (the first neighbour build), --steps in all. The
+//                 machine's speed drifts by up to 50% within minutes; two blocks a fraction of a
+//                 second apart see the same phase, so the median of the pairs' ratios is steadier
+//                 than separate runs' times.
 // Prints one JSON object: wall times, ns per particle-step, contacts, rebuilds, memory per ball.
 #include <algorithm>
 #include <chrono>
