@@ -318,19 +318,18 @@ void Simulation::update_share_speeds() {
   // Share s ran on thread s (one share per thread). Averaged over about the last five steps:
   // one step's times move with the machine's interrupts.
   const std::size_t shares = shares_.size();
-  std::vector<double> speed(shares);
-  double mean = 0.0;
-  for (std::size_t s = 0; s < shares; ++s) {
+  auto speed = [&](std::size_t s) {  // estimated work per second
     double work = 0.0;
     for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) work += double(item_cost_[q]);
-    speed[s] = work / std::max(thread_state_[s].share_s, 1e-9);
-    mean += speed[s] / double(shares);
-  }
+    return work / std::max(thread_state_[s].share_s, 1e-9);
+  };
+  double mean = 0.0;
+  for (std::size_t s = 0; s < shares; ++s) mean += speed(s) / double(shares);
   if (!(mean > 0.0)) return;
   const bool first = share_speed_.size() != shares;
   share_speed_.resize(shares, 1.0);
   for (std::size_t s = 0; s < shares; ++s)
-    share_speed_[s] = first ? speed[s] / mean : 0.8 * share_speed_[s] + 0.2 * speed[s] / mean;
+    share_speed_[s] = first ? speed(s) / mean : 0.8 * share_speed_[s] + 0.2 * speed(s) / mean;
 }
 
 void Simulation::fit_share_buffers() {
