@@ -746,7 +746,8 @@ std::size_t Simulation::memory_bytes() const {
   std::size_t bytes = particles_.memory_bytes() + (neighbours_ ? neighbours_->memory_bytes() : 0) + heap_bytes(groups_) +
                       heap_bytes(shares_) + heap_bytes(prescribed_) + heap_bytes(item_totals_) +
                       heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
-                      heap_bytes(item_first_particle_) + heap_bytes(task_shares_) + heap_bytes(task_summed_);
+                      heap_bytes(item_first_particle_) + heap_bytes(task_shares_) + heap_bytes(task_summed_) +
+                      heap_bytes(share_speed_);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_) bytes += g.memory_bytes();
   for (const ThreadState& s : thread_state_) {
