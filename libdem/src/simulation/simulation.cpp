@@ -22,8 +22,6 @@ namespace {
 constexpr std::size_t candidates_per_item = 1024;
 // A particle's force sum and moves cost about 5 candidate tests (plan_work's unit).
 constexpr std::size_t particle_cost = 5;
-// Particles per task of the force sum.
-constexpr std::size_t particles_per_task = 1024;
 
 int thread_index() {
 #ifdef _OPENMP
@@ -243,8 +241,7 @@ void Simulation::plan_work() {
 
   // Estimated cost per pair item, in candidate tests. From the profile of the reference case: a
   // contact (kinematics, law, loads) costs about 12 tests, a wall candidate (nearest point) 5.
-  // The contacts of the last pass stand in for this one's, when it had as many pair items. (The
-  // sum and move of the particles come after the items and are balanced on their own.)
+  // The contacts of the last pass stand in for this one's, when it had as many pair items.
   constexpr std::size_t contact_cost = 12, wall_candidate_cost = 5;
   std::vector<std::size_t>& cost = item_cost_;
   cost.resize(pair_items_);
@@ -265,10 +262,26 @@ void Simulation::plan_work() {
       if (pair_items_ > 0) cost[q] += wall_candidate_cost + (c.touching ? contact_cost : 0);
     }
   }
-  const int shares = force_shares();
   std::size_t total = 0;
   for (std::size_t q = 0; q < pair_items_; ++q) total += cost[q];
   work_estimate_ = total;
+  // A region's particles are summed and moved on its share's thread before the barrier, except
+  // those next to the other regions, which the threads share after it (plan_sums): each item
+  // counts the particles of its part of the region in the last pass's early runs, taken as if
+  // each share had a thread of its own (so that the split does not depend on the threads).
+  std::vector<std::size_t>& early_particles = item_early_particles_;
+  early_particles.resize(pair_items_);
+  for (std::size_t q = 0, z = 0; q < pair_items_; ++q) {
+    const std::size_t first = q == 0 ? 0 : start[q], last = q + 1 < pair_items_ ? start[q + 1] : n;
+    std::size_t count = 0;
+    for (; z < plan_runs_.size() && plan_runs_[z].last <= first; ++z) {}
+    for (std::size_t y = z; y < plan_runs_.size() && plan_runs_[y].first < last; ++y)
+      count += std::min(last, plan_runs_[y].last) - std::max(first, plan_runs_[y].first);
+    early_particles[q] = count;
+    total += particle_cost * count;
+  }
+  auto split_cost = [&](std::size_t q) { return cost[q] + particle_cost * early_particles[q]; };
+  const int shares = force_shares();
   item_split_.assign(shares + 1, pair_items_);
   item_split_[0] = 0;
   std::size_t done = 0;
@@ -283,12 +296,12 @@ void Simulation::plan_work() {
         item_split_[s] = q;
         target += double(total) * share_speed_[s] / speed_sum;
       }
-      done += cost[q];
+      done += split_cost(q);
     }
   } else {
     for (std::size_t q = 0; q < pair_items_; ++q) {
       while (s < shares && done * shares >= total * s) item_split_[s++] = q;
-      done += cost[q];
+      done += split_cost(q);
     }
   }
   region_start_.assign(shares + 1, n);
@@ -321,6 +334,7 @@ void Simulation::update_share_speeds() {
   auto speed = [&](std::size_t s) {  // estimated work per second
     double work = 0.0;
     for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) work += double(item_cost_[q]);
+    work += double(particle_cost * (early_run_[s].last - early_run_[s].first));
     return work / std::max(thread_state_[s].share_s, 1e-9);
   };
   double mean = 0.0;
@@ -357,16 +371,66 @@ void Simulation::fit_share_buffers() {
     share.force_N.resize(last - first, Vec3::Zero());
     share.torque_N_m.resize(has_torque_ ? last - first : 0, Vec3::Zero());
   }
-  // The shares whose buffers reach each run of particles of the sum (a region and its neighbours).
-  task_shares_.assign((particles_.size() + particles_per_task - 1) / particles_per_task, ShareRange{~0u, 0});
-  for (int r = 0; r < shares; ++r) {
-    const ForceShare& share = shares_[r];
-    if (share.force_N.empty()) continue;
-    const std::size_t last = share.first_particle + share.force_N.size() - 1;
-    for (std::size_t c = share.first_particle / particles_per_task; c <= last / particles_per_task; ++c) {
-      task_shares_[c].first = std::min<std::uint32_t>(task_shares_[c].first, r);
-      task_shares_[c].last = std::max<std::uint32_t>(task_shares_[c].last, r + 1);
+}
+
+void Simulation::plan_sums(int threads) {
+  // Region r's sum and move run on the thread of share r (r % threads), whose core holds its
+  // particles (kick_drift_half moves the same ones). The run that only that thread's shares
+  // reach is its early run: a lower share's window covers a prefix of the region, a higher
+  // one's a suffix.
+  const int shares = force_shares();
+  auto find_early_runs = [&](int team, std::vector<ParticleRun>& runs) {
+    runs.resize(shares);
+    for (int r = 0; r < shares; ++r) {
+      std::size_t first = region_start_[r], last = region_start_[r + 1];
+      for (int s = 0; s < shares; ++s) {
+        const ForceShare& other = shares_[s];
+        if (s % team == r % team || other.force_N.empty()) continue;
+        if (s < r) first = std::max<std::size_t>(first, other.first_particle + other.force_N.size());
+        if (s > r) last = std::min<std::size_t>(last, other.first_particle);
+      }
+      runs[r] = {first, std::max(first, last)};
     }
+  };
+  find_early_runs(threads, early_run_);
+  find_early_runs(shares, plan_runs_);  // for the next plan
+  // What lies between two early runs is a late zone, shared by their two threads.
+  late_zones_.clear();
+  std::size_t at = 0;
+  int below = -1;
+  for (int r = 0; r < shares; ++r) {
+    if (early_run_[r].first == early_run_[r].last) continue;
+    if (at < early_run_[r].first) late_zones_.push_back({at, early_run_[r].first, below, r % threads});
+    at = early_run_[r].last;
+    below = r % threads;
+  }
+  if (at < particles_.size()) late_zones_.push_back({at, particles_.size(), below, -1});
+  if (late_claims_.size() < late_zones_.size()) late_claims_ = std::vector<std::atomic<std::uint64_t>>(late_zones_.size());
+  for (std::size_t z = 0; z < late_zones_.size(); ++z) late_claims_[z].store(0, std::memory_order_relaxed);
+}
+
+void Simulation::sum_late_zone(ThenMove then, std::size_t zone, int thread, ThreadState& state) {
+  const LateZone& z = late_zones_[zone];
+  const int below = z.thread_below < 0 ? z.thread_above : z.thread_below;
+  const int above = z.thread_above < 0 ? below : z.thread_above;
+  if (thread != below && thread != above && !(below < 0 && thread == 0)) return;
+  if (below == above) {  // one thread only (or none: thread 0)
+    sum_forces(then, z.first, z.last, state);
+    return;
+  }
+  // Two threads take chunks from the two ends, the lower thread from below: each starts with
+  // the particles of its own region, and they meet wherever the work splits evenly.
+  constexpr std::size_t chunk = 64;
+  const std::uint64_t chunks = (z.last - z.first + chunk - 1) / chunk, one_above = std::uint64_t{1} << 32;
+  const bool from_below = thread == below;
+  std::atomic<std::uint64_t>& claims = late_claims_[zone];  // chunks taken: below | above << 32
+  for (std::uint64_t seen = claims.load(std::memory_order_relaxed);;) {
+    const std::uint64_t taken_below = seen & (one_above - 1), taken_above = seen >> 32;
+    if (taken_below + taken_above >= chunks) return;
+    if (!claims.compare_exchange_weak(seen, seen + (from_below ? 1 : one_above), std::memory_order_relaxed)) continue;
+    const std::uint64_t c = from_below ? taken_below : chunks - 1 - taken_above;
+    sum_forces(then, z.first + c * chunk, std::min<std::size_t>(z.last, z.first + (c + 1) * chunk), state);
+    seen = claims.load(std::memory_order_relaxed);
   }
 }
 
@@ -389,6 +453,7 @@ void Simulation::compute_forces(ThenMove then) {
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
   fit_share_buffers();
+  plan_sums(threads);
   thread_state_.resize(threads);
   for (ThreadState& s : thread_state_) {
     s.moved_too_far = false;
@@ -405,9 +470,6 @@ void Simulation::compute_forces(ThenMove then) {
     share.missing_wall_particle = ~std::size_t{0};
   }
   bool failed = false;
-  const std::size_t tasks = task_shares_.size();
-  task_summed_.assign(tasks, 0);
-  std::atomic<std::size_t> next_task{0};
   auto share_failed = [](const ForceShare& s) {
     return s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
   };
@@ -429,29 +491,19 @@ void Simulation::compute_forces(ThenMove then) {
         evaluate_item(q, share, state);
       }
     }
+    // The particles of the thread's regions that no other thread's share reaches, summed and
+    // moved while the others finish their shares (plan_sums).
+    bool own_failed = false;
+    for (int s = t; s < shares; s += team) own_failed = own_failed || share_failed(shares_[s]);
+    if (!own_failed)
+      for (int r = t; r < shares; r += team) sum_forces(then, early_run_[r].first, early_run_[r].last, state);
     if (timed) state.share_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - items_start).count();
-    // While the other threads finish their shares, sum the runs of particles that only this
-    // thread's shares reach. They get the same additions as after the barrier, so the results do
-    // not depend on it, and the thread on the faster core (the two differ by up to 50%: docs/
-    // performance.md, "Two threads") does part of the sum in the time it would wait.
-    for (int s = t; s < shares; s += team) {
-      const ForceShare& share = shares_[s];
-      if (share_failed(share) || share.force_N.empty()) continue;
-      const std::size_t last = share.first_particle + share.force_N.size() - 1;
-      for (std::size_t c = share.first_particle / particles_per_task; c <= last / particles_per_task; ++c)
-        if (task_shares_[c].first == static_cast<std::uint32_t>(s) && task_shares_[c].last == static_cast<std::uint32_t>(s) + 1) {
-          sum_forces(then, c, state);
-          task_summed_[c] = 1;
-        }
-    }
 #pragma omp barrier
 #pragma omp single
     for (const ForceShare& s : shares_) failed = failed || share_failed(s);
     // (the single's implied barrier publishes `failed`)
-    // The rest, the runs that several shares reach, run by run as threads come free.
     if (failed) return;
-    for (std::size_t c; (c = next_task.fetch_add(1, std::memory_order_relaxed)) < tasks;)
-      if (!task_summed_[c]) sum_forces(then, c, state);
+    for (std::size_t z = 0; z < late_zones_.size(); ++z) sum_late_zone(then, z, t, state);
   };
   // One thread: no parallel region at all (starting one costs a team allocation per step).
   if (threads == 1) {
@@ -673,12 +725,17 @@ void Simulation::add_loads(const Group& group, ForceShare& share) const {
   }
 }
 
-void Simulation::sum_forces(ThenMove then, std::size_t task, ThreadState& state) {
+void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, ThreadState& state) {
+  if (first >= last) return;
   ParticleStore& p = particles_;
-  const std::size_t first = task * particles_per_task, last = std::min(p.size(), first + particles_per_task);
   // The shares that reach the run, in share order (the others hold nothing for it).
-  ForceShare* const share_first = shares_.data() + std::min<std::size_t>(task_shares_[task].first, shares_.size());
-  ForceShare* const share_last = shares_.data() + task_shares_[task].last;
+  ForceShare* share_first = shares_.data() + shares_.size();
+  ForceShare* share_last = shares_.data();
+  for (ForceShare& share : shares_)
+    if (share.first_particle < last && share.first_particle + share.force_N.size() > first) {
+      share_first = std::min(share_first, &share);
+      share_last = &share + 1;
+    }
   const NeighbourList& list = *neighbours_;
   const double dt = settings_.time_step_s;
   const Vec3 gravity = settings_.gravity_m_per_s2;
@@ -746,8 +803,8 @@ std::size_t Simulation::memory_bytes() const {
   std::size_t bytes = particles_.memory_bytes() + (neighbours_ ? neighbours_->memory_bytes() : 0) + heap_bytes(groups_) +
                       heap_bytes(shares_) + heap_bytes(prescribed_) + heap_bytes(item_totals_) +
                       heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
-                      heap_bytes(item_first_particle_) + heap_bytes(task_shares_) + heap_bytes(task_summed_) +
-                      heap_bytes(share_speed_);
+                      heap_bytes(item_first_particle_) + heap_bytes(item_early_particles_) + heap_bytes(share_speed_) +
+                      heap_bytes(early_run_) + heap_bytes(plan_runs_) + heap_bytes(late_zones_) + heap_bytes(late_claims_);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_) bytes += g.memory_bytes();
   for (const ThreadState& s : thread_state_) {

@@ -16,6 +16,7 @@
 // particle store into cell order (spatial sort, SimulationSettings::spatial_sort_*): hold stable
 // ids, not dense indices, across steps.
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -175,7 +176,7 @@ class Simulation {
   /// One thread's scratch in the force pass, and whether a particle it moved left the skin.
   struct ThreadState {
     bool moved_too_far = false;
-    double share_s = 0.0;  ///< seconds of the last pass's items (with balance_threads_by_time)
+    double share_s = 0.0;  ///< seconds of the last pass's items and early runs (with balance_threads_by_time)
     std::vector<std::uint32_t> touching_candidates;  ///< scratch of gather_pair_contacts
     std::vector<std::uint32_t> wall_indices;
     std::vector<WallPoint> wall_points;
@@ -206,6 +207,10 @@ class Simulation {
   void update_share_speeds();
   /// Sizes each share's buffer to the particles its items reach.
   void fit_share_buffers();
+  /// Splits the sum of the particles into each region's early run and the late zones between them.
+  void plan_sums(int threads);
+  /// Sums and moves what the thread takes of a late zone (after all shares are done).
+  void sum_late_zone(ThenMove then, std::size_t zone, int thread, ThreadState& state);
   /// The groups an item fills, one per interaction: its records, or the thread's scratch.
   Group* item_groups(std::size_t item, ThreadState& state) {
     return records_kept_ ? &groups_[group_index(item, 0)] : state.scratch.data();
@@ -218,8 +223,8 @@ class Simulation {
   void require_contact_records() const;
   /// Adds the forces and torques of a group's evaluated contacts to a share's buffer.
   void add_loads(const Group& group, ForceShare& share) const;
-  /// Sums the shares of one run of particles (particles_per_task of them), then moves them.
-  void sum_forces(ThenMove then, std::size_t task, ThreadState& state);
+  /// Sums the shares of particles [first, last), then moves them.
+  void sum_forces(ThenMove then, std::size_t first, std::size_t last, ThreadState& state);
   /// Runs of items, each with its buffer: at least two, so that one thread and two add the same way.
   int force_shares() const { return std::max(2, thread_count()); }
   std::size_t group_index(std::size_t item, int interaction) const { return item * interactions_.size() + interaction; }
@@ -251,16 +256,25 @@ class Simulation {
   std::vector<std::size_t> item_split_;      ///< share s has items_[item_split_[s], item_split_[s + 1]) ...
   std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of its region here
   std::vector<std::size_t> region_start_;     ///< share s's region: particles [region_start_[s], region_start_[s + 1])
-  std::vector<std::size_t> item_cost_;          ///< of the last plan, by pair item
+  std::vector<std::size_t> item_cost_;          ///< of the last plan, by pair item (its candidates, contacts, wall candidates)
   /// With balance_threads_by_time, by share: estimated work per second of the thread that ran
   /// it, averaged over the last steps (mean 1); empty until a pass has run on force_shares() threads.
   std::vector<double> share_speed_;
   std::vector<std::uint32_t> item_first_particle_;  ///< scratch of plan_work
-  struct ShareRange {
-    std::uint32_t first, last;  ///< shares [first, last); first > last: none
+  std::vector<std::size_t> item_early_particles_;   ///< scratch of plan_work: an item's particles outside the late zones
+  struct ParticleRun {
+    std::size_t first, last;  ///< particles [first, last)
   };
-  std::vector<ShareRange> task_shares_;      ///< by run of particles of the sum: the shares that reach it
-  std::vector<std::uint8_t> task_summed_;    ///< by run: summed before the barrier
+  std::vector<ParticleRun> early_run_;  ///< by share: the part of its region summed before the barrier
+  std::vector<ParticleRun> plan_runs_;  ///< the same with a thread per share, for the next plan_work
+  /// Particles [first, last) between two early runs, summed after the barrier by the threads of
+  /// the regions below and above (-1: none).
+  struct LateZone {
+    std::size_t first, last;
+    int thread_below, thread_above;
+  };
+  std::vector<LateZone> late_zones_;
+  std::vector<std::atomic<std::uint64_t>> late_claims_;  ///< by late zone: chunks taken from below | from above << 32
   std::size_t work_estimate_ = 0;  ///< the last plan's estimated cost of all pair items (walls included)
   int threads_used_ = 1;
   bool started_ = false;
