@@ -165,11 +165,13 @@ TEST_CASE("Threads: every particle's force and torque is the sum of its contacts
     int threads;
     bool balance_by_time;
   };
-  for (const Case c : {Case{1, false}, Case{2, false}, Case{3, false}, Case{2, true}}) {
+  // 4 threads: four regions and three late zones between them, threads 1 and 2 in two zones each.
+  for (const Case c : {Case{1, false}, Case{2, false}, Case{3, false}, Case{4, false}, Case{2, true}}) {
     INFO(c.threads << " threads" << (c.balance_by_time ? ", split by measured speed" : ""));
     auto sim = mill_like_scene(c.threads, Integrator::velocity_verlet, true, c.balance_by_time);
     for (int s = 0; s < 200; ++s) sim->step();  // past rebuilds and a spatial sort
     REQUIRE(sim->neighbours().rebuild_count() >= 3);
+    CHECK(sim->threads_used() == c.threads);
     const ParticleStore& p = sim->particles();
     std::vector<Vec3> force(p.size(), Vec3::Zero()), torque(p.size(), Vec3::Zero());
     for (std::size_t k = 0; k < p.size(); ++k)
