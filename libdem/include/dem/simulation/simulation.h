@@ -261,7 +261,7 @@ class Simulation {
   /// it, averaged over the last steps (mean 1); empty until a pass has run on force_shares() threads.
   std::vector<double> share_speed_;
   std::vector<std::uint32_t> item_first_particle_;  ///< scratch of plan_work
-  std::vector<std::size_t> item_early_particles_;   ///< scratch of plan_work: an item's particles outside the late zones
+  std::vector<std::size_t> item_early_particles_;   ///< scratch of plan_work: an item's particles in plan_runs_
   struct ParticleRun {
     std::size_t first, last;  ///< particles [first, last)
   };
