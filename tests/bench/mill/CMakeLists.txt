@@ -1,7 +1,14 @@
 # dem_mill_bench: times Simulation::step() (or the whole `dem run` driver) on a scene file, from
 # its own initial state or a saved one; tests/bench/liggghts_compare.py runs it beside LIGGGHTS.
-add_executable(dem_mill_bench mill_bench.cpp)
+add_executable(dem_mill_bench mill_bench.cpp machine_ceiling.cpp)
 target_link_libraries(dem_mill_bench PRIVATE dem::io)
+if(DEM_CORE_NEEDS_OPENMP)  # the machine-ceiling kernels run on as many threads as the step
+  find_package(OpenMP COMPONENTS CXX REQUIRED)
+  target_link_libraries(dem_mill_bench PRIVATE OpenMP::OpenMP_CXX)
+endif()
+if(DEM_NATIVE_ARCH AND DEM_COMPILER_HAS_MARCH_NATIVE)  # the same SIMD as dem::core's law loop
+  set_source_files_properties(machine_ceiling.cpp PROPERTIES COMPILE_OPTIONS -march=native)
+endif()
 target_compile_options(dem_mill_bench PRIVATE -Wall -Wextra)
 
 # The in-run speed-up mode: 41 steps (one untimed, then blocks of 10) are two pairs of blocks on
@@ -10,7 +17,7 @@ add_test(NAME mill_bench.speedup_blocks
          COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 2 --steps 41
                  --speedup-blocks 10)
 set_tests_properties(mill_bench.speedup_blocks PROPERTIES
-                     PASS_REGULAR_EXPRESSION "\"threads\": 2,.*\"block_pairs\": 2, \"threads_used\": 2, \"speedup_median\": [0-9]")
+                     PASS_REGULAR_EXPRESSION "\"threads\": 2,.*\"block_pairs\": 2, \"threads_used\": 2, \"speedup_median\": [0-9].*\"machine_compute_speedup_median\": [0-9].*\"machine_memory_speedup_median\": [0-9]")
 add_test(NAME mill_bench.speedup_blocks_needs_threads
          COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 1 --steps 40
                  --speedup-blocks 10)

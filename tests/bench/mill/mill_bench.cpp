@@ -22,7 +22,9 @@
 //                 pair), after one untimed step (the first neighbour build), --steps in all. The
 //                 machine's speed drifts by up to 50% within minutes; two blocks a fraction of a
 //                 second apart see the same phase, so the median of the pairs' ratios is steadier
-//                 than separate runs' times.
+//                 than separate runs' times. After each pair, the machine's own gain from T
+//                 threads at that moment and the cost of passing a cache line between two cores
+//                 (machine_ceiling.h), so that libdem's speed-up can be read against them.
 // Prints one JSON object: wall times, ns per particle-step, contacts, rebuilds, memory per ball.
 #include <algorithm>
 #include <chrono>
@@ -38,6 +40,7 @@
 #include "dem/io/scene.h"
 #include "dem/io/scene_run.h"
 #include "dem/io/state_csv.h"
+#include "machine_ceiling.h"
 
 namespace {
 
@@ -119,6 +122,9 @@ int run(const Options& o) {
 
   // Block pairs of --speedup-blocks: seconds on one thread and on o.threads, and the threads used.
   std::vector<double> one_thread_s, threads_s;
+  // The machine's 2-thread gain in the same moments: T x one thread's / T threads' time for the
+  // compute kernel (the same work per thread), one thread's / T threads' for the memory kernel.
+  std::vector<double> machine_compute_speedup, machine_memory_speedup, machine_handoff_ns;
   int threads_used = 0;
   auto timed_block = [&](int threads) {
     sim.set_thread_count(threads);
@@ -132,11 +138,19 @@ int run(const Options& o) {
   auto split_time = start;
   if (o.speedup_blocks > 0) {
     sim.step();  // the first neighbour build, outside the blocks
+    const dem::bench::MachineCeiling ceiling(sim.memory_bytes());
     for (long long pair = 0; (pair + 1) * 2 * o.speedup_blocks < steps; ++pair) {
       const bool one_first = pair % 2 == 0;
       const double a = timed_block(one_first ? 1 : o.threads), b = timed_block(one_first ? o.threads : 1);
       one_thread_s.push_back(one_first ? a : b);
       threads_s.push_back(one_first ? b : a);
+      auto ratio_of = [&](auto&& kernel_s) {  // one thread's time over T threads', in the same order as the blocks
+        const double first = kernel_s(one_first ? 1 : o.threads), second = kernel_s(one_first ? o.threads : 1);
+        return one_first ? first / second : second / first;
+      };
+      machine_compute_speedup.push_back(o.threads * ratio_of([&](int t) { return ceiling.compute_s(t); }));
+      machine_memory_speedup.push_back(ratio_of([&](int t) { return ceiling.memory_s(t); }));
+      machine_handoff_ns.push_back(ceiling.handoff_ns());
     }
     if (one_thread_s.empty()) throw dem::InputError("--steps must be more than 2 x --speedup-blocks");
     sim.set_thread_count(o.threads);
@@ -185,9 +199,17 @@ int run(const Options& o) {
     json += fmt::format(
         ", \"speedup_blocks\": {}, \"block_pairs\": {}, \"threads_used\": {}, \"speedup_median\": {:.4g}, "
         "\"speedup_q1\": {:.4g}, \"speedup_q3\": {:.4g}, \"one_thread_ns_per_particle_step_median\": {:.5g}, "
-        "\"threads_ns_per_particle_step_median\": {:.5g}",
+        "\"threads_ns_per_particle_step_median\": {:.5g}, \"machine_compute_speedup_median\": {:.4g}, "
+        "\"machine_compute_speedup_q1\": {:.4g}, \"machine_compute_speedup_q3\": {:.4g}, "
+        "\"machine_memory_speedup_median\": {:.4g}, \"machine_memory_speedup_q1\": {:.4g}, "
+        "\"machine_memory_speedup_q3\": {:.4g}, \"machine_handoff_ns_median\": {:.4g}, "
+        "\"machine_handoff_ns_q1\": {:.4g}, \"machine_handoff_ns_q3\": {:.4g}",
         o.speedup_blocks, ratio.size(), threads_used, quantile(ratio, 0.5), quantile(ratio, 0.25), quantile(ratio, 0.75),
-        per_step * quantile(one_thread_s, 0.5), per_step * quantile(threads_s, 0.5));
+        per_step * quantile(one_thread_s, 0.5), per_step * quantile(threads_s, 0.5),
+        quantile(machine_compute_speedup, 0.5), quantile(machine_compute_speedup, 0.25),
+        quantile(machine_compute_speedup, 0.75), quantile(machine_memory_speedup, 0.5),
+        quantile(machine_memory_speedup, 0.25), quantile(machine_memory_speedup, 0.75),
+        quantile(machine_handoff_ns, 0.5), quantile(machine_handoff_ns, 0.25), quantile(machine_handoff_ns, 0.75));
   }
   std::cout << json << "}" << std::endl;
   return 0;
