@@ -3,7 +3,7 @@
 
     liggghts_compare.py BUILD_DIR [--work DIR] [--steps N] [--reps R] [--state FILE]
                         [--settle-steps S] [--skin M] [--full] [--paired P] [--balance-by-time]
-                        [--json OUT.json]
+                        [--in-run R] [--json OUT.json]
 
 Both codes run the same scene (../shared/bench/liggghts/in.mill.liggghts and
 tests/bench/mill_liggghts_law.json: Hertz-Mindlin, restitution 0.051, dt 2e-6 s, skin 0.6 mm) from the
@@ -27,6 +27,13 @@ bandwidth while they run.)
 
 --balance-by-time adds libdem on 2 cores with the force pass split by the threads' measured speed
 (dem_mill_bench --balance-by-time; no longer bitwise the same as one thread), beside the default.
+
+--in-run R also measures libdem's 2-thread speed-up within single runs, R runs per law (and per
+split with --balance-by-time): dem_mill_bench --speedup-blocks 100 over 3,000 steps, blocks of 100
+steps on 1 and 2 threads in turn, each run's median of the pairs' ratios, beside the machine's own
+gain from the second core at the same moments (a compute and a memory kernel) and the time a
+cache line takes between the cores. The separate runs of the table compare machine phases as
+much as thread counts; LIGGGHTS has no such in-run measurement.
 
 --full also runs the whole case from the lattice (100,000 steps, 0.2 s) once per code and core
 count and reports the whole-run rate and that of its second half (0.1-0.2 s, the dense phase).
@@ -155,6 +162,24 @@ def paired_one_core(build, scenes, work, steps, skin, state, pairs):
     return result
 
 
+def in_run_speedups(build, scenes, steps, skin, state, runs):
+    """libdem's 2-thread speed-up within single runs (dem_mill_bench --speedup-blocks), `runs`
+    runs per case, the cases in turn; the medians over the runs of each run's medians."""
+    fields = ("speedup_median", "one_thread_ns_per_particle_step_median", "threads_ns_per_particle_step_median",
+              "machine_compute_speedup_median", "machine_memory_speedup_median", "machine_handoff_ns_median")
+    samples = {case: [] for case in scenes}
+    for rep in range(runs):
+        for case, (scene, extra) in scenes.items():
+            result = libdem_result(finish(start_libdem(build, scene, 2, steps, skin, state,
+                                                       ["--speedup-blocks", "100"] + extra)))
+            samples[case].append(result)
+            print(f"in-run {rep + 1}, {case}: speed-up {result['speedup_median']:.3f}, machine compute "
+                  f"{result['machine_compute_speedup_median']:.3f}, memory {result['machine_memory_speedup_median']:.3f}, "
+                  f"handoff {result['machine_handoff_ns_median']:.0f} ns", flush=True)
+    return {case: {f: statistics.median(r[f] for r in runs_of) for f in fields} | {"runs": runs_of}
+            for case, runs_of in samples.items()}
+
+
 def machine():
     cpu = "?"
     for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
@@ -179,6 +204,8 @@ def main():
     ap.add_argument("--json", type=pathlib.Path)
     ap.add_argument("--balance-by-time", action="store_true",
                     help="also libdem on 2 cores with the force pass split by the threads' measured speed")
+    ap.add_argument("--in-run", type=int, default=0, metavar="R",
+                    help="also R runs per law of libdem's 2-thread speed-up within one run (blocks of 100 steps)")
     ap.add_argument("--paired", type=int, default=0, metavar="P",
                     help="also P pairs of one-core runs of LIGGGHTS and libdem at the same time, one per core")
     args = ap.parse_args()
@@ -248,6 +275,22 @@ def main():
             per_pair = ", ".join(f"{r:.2f}x" for r in paired[code]["speed_vs_liggghts_per_pair"])
             print(f"libdem, {name}, 1 core: speed vs LIGGGHTS per pair {per_pair}; median {paired[code]['median']:.2f}x")
 
+    in_run = {}
+    if args.in_run > 0:
+        print(f"\nlibdem's 2-thread speed-up within single runs, {args.in_run} runs per case, 3,000 steps each")
+        scenes = {"LIGGGHTS' law": (mindlin, []), "study's law": (study, [])}
+        if args.balance_by_time:
+            scenes |= {"LIGGGHTS' law, split by speed": (mindlin, ["--balance-by-time"]),
+                       "study's law, split by speed": (study, ["--balance-by-time"])}
+        in_run = in_run_speedups(build, scenes, 3000, args.skin, state, args.in_run)
+        print("| libdem | speed-up (median of runs) | 1 thread, ns per particle-step | 2 threads | machine: compute | "
+              "memory | core-to-core handoff, ns |")
+        print("|---|---|---|---|---|---|---|")
+        for case, r in in_run.items():
+            print(f"| {case} | {r['speedup_median']:.2f}x | {r['one_thread_ns_per_particle_step_median']:.1f} | "
+                  f"{r['threads_ns_per_particle_step_median']:.1f} | {r['machine_compute_speedup_median']:.2f}x | "
+                  f"{r['machine_memory_speedup_median']:.2f}x | {r['machine_handoff_ns_median']:.0f} |")
+
     full = []
     if args.full:
         print("\nwhole case from the lattice, 100,000 steps (0.2 s), one run each")
@@ -267,7 +310,7 @@ def main():
                   f"{'?' if second is None else f'{1e3 * second / 5e4:.3f} ms/step'} |", flush=True)
 
     report = {"machine": machine(), "steps": args.steps, "skin_m": args.skin, "reps": args.reps, "state": str(state), "table": rows,
-              "full_runs": full, "paired_one_core": paired, "libdem_run": {f"{k[0]}_{k[1]}": v for k, v in details.items()}}
+              "full_runs": full, "paired_one_core": paired, "in_run_speedup": in_run, "libdem_run": {f"{k[0]}_{k[1]}": v for k, v in details.items()}}
     print("\nmachine:", json.dumps(report["machine"]))
     if args.json:
         args.json.write_text(json.dumps(report, indent=2) + "\n")
