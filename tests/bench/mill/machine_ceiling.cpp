@@ -66,6 +66,7 @@ double timed_on(int threads, F&& work) {
 #ifdef _OPENMP
     work(omp_get_thread_num(), omp_get_num_threads());
 #else
+    static_cast<void>(threads);
     work(0, 1);
 #endif
   }
@@ -80,10 +81,14 @@ MachineCeiling::MachineCeiling(std::size_t buffer_bytes)
 
 double MachineCeiling::compute_s(int threads) const {
   std::vector<double> result(threads, 0.0);
-  const double seconds = timed_on(threads, [&](int t, int) { result[t] = run_chains(compute_iterations); });
+  int team_seen = 1;  // fewer than asked without OpenMP
+  const double seconds = timed_on(threads, [&](int t, int team) {
+    if (t == 0) team_seen = team;
+    result[t] = run_chains(compute_iterations);
+  });
   const double expected = chain_closed_form(compute_iterations);
-  for (double r : result) check(std::abs(r - expected) <= 1e-9 * expected, "compute", r, expected);
-  return seconds;
+  for (int t = 0; t < team_seen; ++t) check(std::abs(result[t] - expected) <= 1e-9 * expected, "compute", result[t], expected);
+  return seconds / team_seen;
 }
 
 double MachineCeiling::memory_s(int threads) const {

@@ -19,8 +19,9 @@ class MachineCeiling {
  public:
   /// buffer_bytes: the memory kernel's working set (the simulation's memory_bytes()).
   explicit MachineCeiling(std::size_t buffer_bytes);
-  /// Seconds of the compute kernel's fixed work (the same per thread) on `threads` threads:
-  /// one thread does it once, T threads each once at the same time.
+  /// The compute kernel's fixed work done once by each of `threads` threads at the same time:
+  /// the wall time over the threads that ran (seconds per unit of work; fewer threads than asked
+  /// without OpenMP).
   double compute_s(int threads) const;
   /// Seconds of the memory kernel's fixed work (passes over the whole buffer), shared out
   /// equally between `threads` threads.

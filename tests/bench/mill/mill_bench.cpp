@@ -122,8 +122,8 @@ int run(const Options& o) {
 
   // Block pairs of --speedup-blocks: seconds on one thread and on o.threads, and the threads used.
   std::vector<double> one_thread_s, threads_s;
-  // The machine's 2-thread gain in the same moments: T x one thread's / T threads' time for the
-  // compute kernel (the same work per thread), one thread's / T threads' for the memory kernel.
+  // The machine's gain from T threads in the same moments: one thread's time over T threads',
+  // per unit of the compute kernel's work and for the memory kernel's whole work.
   std::vector<double> machine_compute_speedup, machine_memory_speedup, machine_handoff_ns;
   int threads_used = 0;
   auto timed_block = [&](int threads) {
@@ -148,7 +148,7 @@ int run(const Options& o) {
         const double first = kernel_s(one_first ? 1 : o.threads), second = kernel_s(one_first ? o.threads : 1);
         return one_first ? first / second : second / first;
       };
-      machine_compute_speedup.push_back(o.threads * ratio_of([&](int t) { return ceiling.compute_s(t); }));
+      machine_compute_speedup.push_back(ratio_of([&](int t) { return ceiling.compute_s(t); }));
       machine_memory_speedup.push_back(ratio_of([&](int t) { return ceiling.memory_s(t); }));
       machine_handoff_ns.push_back(ceiling.handoff_ns());
     }
