@@ -8,12 +8,19 @@
 namespace dem {
 
 namespace {
+// Gathers into scratch and swaps: scratch then holds the array's old storage, which the next
+// array of the same type reuses, so a reorder allocates once per element type, not per array.
 template <class T>
-void permute(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
-  std::vector<T> out;
-  out.reserve(values.size());
-  for (std::uint32_t old : order) out.push_back(values[old]);
-  values.swap(out);
+void permute(std::vector<T>& values, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+  scratch.resize(values.size());
+  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = values[order[k]];
+  values.swap(scratch);
+}
+template <class T, class... More>
+void permute_arrays(const std::vector<std::uint32_t>& order, std::vector<T>& first, More&... more) {
+  std::vector<T> scratch;
+  permute(first, order, scratch);
+  (permute(more, order, scratch), ...);
 }
 }  // namespace
 
@@ -53,19 +60,14 @@ std::uint32_t ParticleStore::add(const ParticleSpec& spec) {
 }
 
 void ParticleStore::reorder(const std::vector<std::uint32_t>& order) {
-  permute(id, order);
-  permute(material, order);
-  permute(motion, order);
-  permute(radius_m, order);
-  permute(mass_kg, order);
-  permute(moment_of_inertia_kg_m2, order);
-  permute(position_m, order);
-  permute(velocity_m_per_s, order);
-  permute(angular_velocity_rad_per_s, order);
-  permute(force_N, order);
-  permute(torque_N_m, order);
-  index_of_id_.clear();
-  for (std::uint32_t k = 0; k < id.size(); ++k) index_of_id_[id[k]] = k;
+  permute_arrays(order, id);
+  permute_arrays(order, material);
+  permute_arrays(order, motion);
+  permute_arrays(order, radius_m, mass_kg, moment_of_inertia_kg_m2);
+  permute_arrays(order, position_m, velocity_m_per_s, angular_velocity_rad_per_s, force_N, torque_N_m);
+  // The same ids: overwrite the indices in place (clearing and refilling the map would free and
+  // allocate a node per particle).
+  for (std::uint32_t k = 0; k < id.size(); ++k) index_of_id_.find(id[k])->second = k;
   ++layout_version_;
 }
 
