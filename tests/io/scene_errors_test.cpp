@@ -69,6 +69,27 @@ TEST_CASE("Unknown keys, wrong types and bad values are named by their JSON path
   CHECK_THAT(error_after("interactions.0.normal=\"linear\""), Contains("interactions[0].kn: is required"));
   CHECK_THAT(error_after("interactions.0.law=\"magic\""), Contains("interactions[0].law = \"magic\""));
   CHECK_THAT(error_after("output.snapshots=true"), Contains("output.snapshots: unknown key"));
+  CHECK_THAT(error_after("neighbour.sort_every_rebuilds=-1"), Contains("neighbour.sort_every_rebuilds = -1: must be"));
+  CHECK_THAT(error_after("neighbour.sort_every_rebuilds=2.5"),
+             Contains("neighbour.sort_every_rebuilds = 2.5: expected an integer"));
+  CHECK_THAT(error_after("neighbour.skin=0"), Contains("neighbour.skin = 0: must be > 0"));
+}
+
+TEST_CASE("The neighbour settings reach the simulation, each optional", "[io][scene]") {
+  json scene = two_balls();
+  io::apply_override(scene, "neighbour.sort_every_rebuilds=3");
+  const io::Scene sorted = io::build_scene(scene);
+  CHECK(sorted.simulation->settings().spatial_sort_every_rebuilds == 3);
+  CHECK(sorted.simulation->settings().skin_m == 0.0);  // 0: the simulation picks 0.4 x the largest radius
+  io::apply_override(scene, "neighbour.skin=2e-4");
+  const io::Scene both = io::build_scene(scene);
+  CHECK(both.simulation->settings().skin_m == 2e-4);
+  CHECK(both.simulation->settings().spatial_sort_every_rebuilds == 3);
+  json skin_only = two_balls();
+  io::apply_override(skin_only, "neighbour.skin=2e-4");
+  const io::Scene defaulted = io::build_scene(skin_only);
+  CHECK(defaulted.simulation->settings().spatial_sort_every_rebuilds == SimulationSettings{}.spatial_sort_every_rebuilds);
+  CHECK(defaulted.resolved["neighbour"]["sort_every_rebuilds"] == SimulationSettings{}.spatial_sort_every_rebuilds);
 }
 
 TEST_CASE("Overrides change one value by its path, and reject a path they cannot follow", "[io][scene]") {

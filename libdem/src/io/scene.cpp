@@ -325,7 +325,10 @@ Scene build(json input, std::optional<double> time_step_s) {
   settings.gravity_m_per_s2 = root.vector3("gravity", Vec3::Zero());
   if (root.has("neighbour")) {
     JsonReader n = root.object("neighbour");
-    settings.skin_m = n.positive("skin");
+    if (n.has("skin")) settings.skin_m = n.positive("skin");
+    const long long sort_every = n.integer("sort_every_rebuilds", settings.spatial_sort_every_rebuilds);
+    if (sort_every < 0 || sort_every > 1'000'000) n.fail("sort_every_rebuilds", "must be an integer from 0 (never) to 1000000");
+    settings.spatial_sort_every_rebuilds = static_cast<int>(sort_every);
     n.finish();
   }
   b.scene.simulation = std::make_unique<Simulation>(settings);
