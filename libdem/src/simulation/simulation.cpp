@@ -454,6 +454,11 @@ void Simulation::compute_forces(ThenMove then) {
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
   fit_share_buffers();
   plan_sums(threads);
+  for (int r = 0; r < shares; ++r) {  // by share, not by thread: the same additions on any number of threads
+    ForceShare& share = shares_[r];
+    share.direct_first = share.direct_zeroed = static_cast<std::uint32_t>(plan_runs_[r].first);
+    share.direct_last = static_cast<std::uint32_t>(plan_runs_[r].last);
+  }
   thread_state_.resize(threads);
   for (ThreadState& s : thread_state_) {
     s.moved_too_far = false;
@@ -483,9 +488,12 @@ void Simulation::compute_forces(ThenMove then) {
     for (int s = t; s < shares; s += team) {
       ForceShare& share = shares_[s];
       for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) {
+        // Just ahead of the item, so that the zeroed lines are still in cache when its loads come.
+        zero_direct_loads(share, std::size_t{pair_item_reach_[q].last} + 1);
         gather_pair_contacts(q, share, state);
         evaluate_item(q, share, state);
       }
+      zero_direct_loads(share, share.direct_last);  // those no pair item reaches (walls only, or none)
       for (std::size_t q = wall_item_split_[s]; q < wall_item_split_[s + 1]; ++q) {
         gather_wall_contacts(q, share, state);
         evaluate_item(q, share, state);
@@ -701,10 +709,24 @@ void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState&
   }
 }
 
-void Simulation::add_loads(const Group& group, ForceShare& share) const {
-  Vec3* force = share.force_N.data();
-  Vec3* torque = share.torque_N_m.data();
+void Simulation::zero_direct_loads(ForceShare& share, std::size_t last) {
+  const std::size_t from = share.direct_zeroed, to = std::min<std::size_t>(last, share.direct_last);
+  if (to <= from) return;
+  std::fill(particles_.force_N.begin() + from, particles_.force_N.begin() + to, Vec3::Zero());
+  if (has_torque_) std::fill(particles_.torque_N_m.begin() + from, particles_.torque_N_m.begin() + to, Vec3::Zero());
+  share.direct_zeroed = static_cast<std::uint32_t>(to);
+}
+
+void Simulation::add_loads(const Group& group, ForceShare& share) {
+  // Particle k's loads go to the store (a direct particle of the share) or to the share's buffer.
   const std::uint32_t first = share.first_particle;  // the buffers hold particles first, first + 1, ...
+  const std::uint32_t direct_first = share.direct_first, direct_count = share.direct_last - share.direct_first;
+  auto force_of = [&, force = share.force_N.data(), store = particles_.force_N.data()](std::uint32_t k) -> Vec3& {
+    return k - direct_first < direct_count ? store[k] : force[k - first];
+  };
+  auto torque_of = [&, torque = share.torque_N_m.data(), store = particles_.torque_N_m.data()](std::uint32_t k) -> Vec3& {
+    return k - direct_first < direct_count ? store[k] : torque[k - first];
+  };
   using F = ContactField;
   const ContactColumns b = group.batch.columns();
   for (std::size_t k = 0; k < group.refs.size(); ++k) {
@@ -713,15 +735,15 @@ void Simulation::add_loads(const Group& group, ForceShare& share) const {
     const Vec3 tangential(b[F::tangential_force_x][k], b[F::tangential_force_y][k], b[F::tangential_force_z][k]);
     const Vec3 f = b[F::normal_force_N][k] * normal + tangential;
     const bool pair = ref.wall == ContactRef::no_wall;
-    force[ref.i - first] += f;
-    if (pair) force[ref.j - first] -= f;
+    force_of(ref.i) += f;
+    if (pair) force_of(ref.j) -= f;
     if (!has_torque_) continue;
     // The force acts at the contact point: torque = lever x F with lever = -lever_i n on i.
     const Vec3 n_cross_ft = normal.cross(tangential);
     const Vec3 extra = b[F::extra_torque_x] ? Vec3(b[F::extra_torque_x][k], b[F::extra_torque_y][k], b[F::extra_torque_z][k])
                                             : Vec3::Zero();
-    torque[ref.i - first] += -ref.lever_i_m * n_cross_ft + extra;
-    if (pair) torque[ref.j - first] += -ref.lever_j_m * n_cross_ft - extra;
+    torque_of(ref.i) += -ref.lever_i_m * n_cross_ft + extra;
+    if (pair) torque_of(ref.j) += -ref.lever_j_m * n_cross_ft - extra;
   }
 }
 
@@ -740,20 +762,30 @@ void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, 
   const double dt = settings_.time_step_s;
   const Vec3 gravity = settings_.gravity_m_per_s2;
   const bool torque = has_torque_;
+  // The shares' direct runs are disjoint and in index order: the one that may hold k is the
+  // first whose run ends after it.
+  const ForceShare* direct = share_first;
   for (std::size_t k = first; k < last; ++k) {
     const bool integrated = p.motion[k] == Motion::integrated;
     Vec3 force = (has_gravity_ && integrated) ? Vec3(p.mass_kg[k] * gravity) : Vec3::Zero();
     Vec3 moment = Vec3::Zero();
-    // In share order, whichever thread filled a share; each buffer is left at zero.
-    for (ForceShare* share_at = share_first; share_at < share_last; ++share_at) {
-      ForceShare& share = *share_at;
-      const std::size_t e = k - share.first_particle;  // wraps past the end below the window
-      if (e >= share.force_N.size()) continue;
-      force += share.force_N[e];
-      share.force_N[e].setZero();
-      if (!torque) continue;
-      moment += share.torque_N_m[e];
-      share.torque_N_m[e].setZero();
+    while (direct < share_last && direct->direct_last <= k) ++direct;
+    if (direct < share_last && direct->direct_first <= k) {
+      // Only this share reached k, and it added into the store: the same one addition after gravity.
+      force += p.force_N[k];
+      if (torque) moment += p.torque_N_m[k];
+    } else {
+      // In share order, whichever thread filled a share; each buffer is left at zero.
+      for (ForceShare* share_at = share_first; share_at < share_last; ++share_at) {
+        ForceShare& share = *share_at;
+        const std::size_t e = k - share.first_particle;  // wraps past the end below the window
+        if (e >= share.force_N.size()) continue;
+        force += share.force_N[e];
+        share.force_N[e].setZero();
+        if (!torque) continue;
+        moment += share.torque_N_m[e];
+        share.torque_N_m[e].setZero();
+      }
     }
     p.force_N[k] = force;
     p.torque_N_m[k] = moment;

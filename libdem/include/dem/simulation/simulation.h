@@ -2,8 +2,9 @@
 // Wires particles, interactions, walls, prescribed motions and the neighbour list into one time
 // step. Per step: the candidate pairs and wall candidates, in work items of 1,024, build a batch
 // of touching contacts per item and interaction, each law evaluates its batches (one virtual call
-// per batch) and the item adds the contacts' forces and torques into its share's buffer; every
-// particle then sums the shares, fused with the integrator's update. Only what the scene has is
+// per batch) and the item adds the contacts' forces and torques into its share's buffer (or, for
+// a particle no other share reaches, straight into the store); every particle then sums the
+// shares, fused with the integrator's update. Only what the scene has is
 // run: no wall, no torque (frictionless laws), no prescribed-motion or no gravity code runs in a
 // scene without them.
 //
@@ -164,6 +165,11 @@ class Simulation {
   struct ForceShare {
     std::vector<Vec3> force_N, torque_N_m;  ///< of particles first_particle, first_particle + 1, ...
     std::uint32_t first_particle = 0;
+    /// Particles [direct_first, direct_last) of the region, which no other share reaches, take
+    /// their loads in the store's force_N and torque_N_m directly, not in the buffers: the sum
+    /// then reads them in place (the same additions, from zero, as in a buffer). The share
+    /// zeroes them just ahead of its items, up to direct_zeroed.
+    std::uint32_t direct_first = 0, direct_last = 0, direct_zeroed = 0;
     /// What the share's items found. No exception may leave a parallel region, so a share keeps
     /// its first one and the step rethrows the first share's afterwards.
     std::exception_ptr error;
@@ -221,8 +227,11 @@ class Simulation {
   /// the item's totals.
   void evaluate_item(std::size_t item, ForceShare& share, ThreadState& state);
   void require_contact_records() const;
-  /// Adds the forces and torques of a group's evaluated contacts to a share's buffer.
-  void add_loads(const Group& group, ForceShare& share) const;
+  /// Adds the forces and torques of a group's evaluated contacts to a share's buffer (or, for
+  /// its direct particles, to the store).
+  void add_loads(const Group& group, ForceShare& share);
+  /// Zeroes the share's direct particles' loads in the store up to particle `last` (exclusive).
+  void zero_direct_loads(ForceShare& share, std::size_t last);
   /// Sums the shares of particles [first, last), then moves them.
   void sum_forces(ThenMove then, std::size_t first, std::size_t last, ThreadState& state);
   /// Runs of items, each with its buffer: at least two, so that one thread and two add the same way.
