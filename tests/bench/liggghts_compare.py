@@ -170,8 +170,7 @@ def in_run_speedups(build, scenes, steps, skin, state, runs):
     samples = {case: [] for case in scenes}
     for rep in range(runs):
         for case, (scene, extra) in scenes.items():
-            result = libdem_result(finish(start_libdem(build, scene, 2, steps, skin, state,
-                                                       ["--speedup-blocks", "100"] + extra)))
+            _, result = time_libdem(build, scene, 2, steps, skin, state, ["--speedup-blocks", "100"] + extra)
             samples[case].append(result)
             print(f"in-run {rep + 1}, {case}: speed-up {result['speedup_median']:.3f}, machine compute "
                   f"{result['machine_compute_speedup_median']:.3f}, memory {result['machine_memory_speedup_median']:.3f}, "
