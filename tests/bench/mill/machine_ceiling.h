@@ -1,8 +1,9 @@
 #pragma once
 // What the machine itself gains from T threads at a given moment, for dem_mill_bench
-// --speedup-blocks: two kernels that share nothing between the threads, timed on one thread and
-// on T in turn beside libdem's blocks. Their ratios bound what any code gets from T threads in
-// the same phase of the machine, whose cores share a host with other tenants:
+// --speedup-blocks: three kernels timed beside libdem's blocks. The first two share nothing
+// between the threads, run on one thread and on T in turn; their ratios bound what any code gets
+// from T threads in the same phase of the machine, whose cores share a host with other tenants.
+// The third measures what sharing costs:
 // - compute: independent multiply-add chains in registers (no memory traffic);
 // - memory: sums over a buffer of the simulation's size, split between the threads (the caches
 //   and memory bandwidth the threads share);
