@@ -28,9 +28,9 @@ class DmtAdhesionLaw : public dem::ContactLawBase<DmtAdhesionLaw> {
   }
 
   // Called by ContactLawBase::evaluate for every contact of a batch; inlined there.
-  dem::ContactResult evaluate_contact(const dem::ContactKinematics& c, dem::ContactHistory& h) const {
+  dem::ContactResult evaluate_contact(const dem::ContactKinematics& c, dem::ContactHistory&) const {
     dem::ContactResult r;
-    const dem::NormalElastic elastic = hertz_.elastic(c, h);
+    const dem::NormalElastic elastic = hertz_.elastic(c.effective_radius_m, c.overlap_m);
     const double c_n = dashpot_.coefficient(c.effective_mass_kg, elastic.stiffness_N_per_m);
     const double pull_N = adhesion_force_N(c.effective_radius_m);
     r.normal_force_N = elastic.force_N + c_n * c.overlap_rate_m_per_s - pull_N;
@@ -43,6 +43,11 @@ class DmtAdhesionLaw : public dem::ContactLawBase<DmtAdhesionLaw> {
 
   double stiffness_N_per_m(double effective_radius_m, double overlap_m) const override {
     return hertz_.stiffness_N_per_m(effective_radius_m, overlap_m);
+  }
+  // No tangential force, so no torque; no history and no rotation terms, so no arrays for them.
+  bool produces_torque() const override { return false; }
+  dem::ContactFieldsUsed fields_used() const override {
+    return {.relative_rotation = false, .tangential_spring = false, .normal_history = false};
   }
 
  private:

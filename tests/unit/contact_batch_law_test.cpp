@@ -189,11 +189,18 @@ TEST_CASE("Built-in law: each contact of a vectorised batch gets what its equati
     }
 }
 
-TEST_CASE("Contact batch: the relative rotation arrays are held only for laws that use them", "[contact]") {
+TEST_CASE("Contact laws say which optional parts they use; batches hold rotation arrays only if used", "[contact]") {
   const Material alumina{"alumina", 3600.0, 2.0e9, 0.25};
-  ContactLawSpec spec = spec_for({"Hertz, k_t = k_n/5", NormalModel::hertz, false, TangentialModel::linear_ratio}, alumina);
-  CHECK_FALSE(ContactLawRegistry::global().create(spec)->uses_relative_rotation());
-  CHECK(SpinDashpotLaw{}.uses_relative_rotation());
+  auto used = [&](const Case& c) { return ContactLawRegistry::global().create(spec_for(c, alumina))->fields_used(); };
+  using Fields = ContactFieldsUsed;
+  CHECK(used({"", NormalModel::hertz, false, TangentialModel::linear_ratio}) ==
+        Fields{.relative_rotation = false, .tangential_spring = true, .normal_history = false});
+  CHECK(used({"", NormalModel::hertz, true, TangentialModel::linear_ratio}) ==
+        Fields{.relative_rotation = false, .tangential_spring = true, .normal_history = true});
+  CHECK(used({"", NormalModel::linear, false, TangentialModel::none}) ==
+        Fields{.relative_rotation = false, .tangential_spring = false, .normal_history = false});
+  CHECK(SpinDashpotLaw{}.fields_used() == Fields{});  // a user law holds everything unless it says otherwise
+  const ContactLawSpec spec = spec_for({"Hertz, k_t = k_n/5", NormalModel::hertz, false, TangentialModel::linear_ratio}, alumina);
 
   // Two touching balls, one spinning: the user law's extra torque reaches both, opposite.
   auto sim = std::make_unique<Simulation>(SimulationSettings{dt, Integrator::forward_euler, Vec3::Zero(), 1e-4});
@@ -228,5 +235,92 @@ TEST_CASE("Contact batch: the relative rotation arrays are held only for laws th
     CHECK(copy.kinematics(k).overlap_m == batch.kinematics(k).overlap_m);
     CHECK(copy.history(k).tangential_displacement_m == batch.history(k).tangential_displacement_m);
     CHECK(copy.kinematics(k).relative_angular_velocity_rad_per_s == Vec3::Zero());
+  }
+}
+
+namespace {
+/// A scene's law, claiming to use every optional part (as any law did before fields_used): its
+/// batches and the neighbour list then hold and carry all of them.
+class HoldingEverything final : public ContactLaw {
+ public:
+  explicit HoldingEverything(std::unique_ptr<ContactLaw> law) : law_(std::move(law)) {}
+  void evaluate(ContactBatch& batch) const override { law_->evaluate(batch); }
+  bool produces_torque() const override { return law_->produces_torque(); }
+  double stiffness_N_per_m(double effective_radius_m, double overlap_m) const override {
+    return law_->stiffness_N_per_m(effective_radius_m, overlap_m);
+  }
+
+ private:
+  std::unique_ptr<ContactLaw> law_;
+};
+
+struct ClusterRun {
+  std::vector<Vec3> x, v, w;
+  std::size_t bytes = 0;
+  std::size_t fewest_contacts = ~std::size_t{0}, most_contacts = 0;
+  double friction_energy_J = 0.0;
+};
+
+/// 216 balls of 3 mm in a simple cubic block pressed by 2 um at every contact, with random
+/// velocities and spins, 400 steps: contacts open, close and slide.
+ClusterRun run_cluster(const ContactLawSpec& spec, bool holding_everything) {
+  const Material alumina{"alumina", 3600.0, 2.0e9, 0.25};
+  Simulation sim(SimulationSettings{dt, Integrator::velocity_verlet, Vec3::Zero(), 3e-4});
+  const int m = sim.interactions().add_material(alumina);
+  std::unique_ptr<ContactLaw> law = ContactLawRegistry::global().create(spec);
+  if (holding_everything) law = std::make_unique<HoldingEverything>(std::move(law));
+  sim.interactions().set(m, m, std::move(law), spec);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double r = 1.5e-3, pitch = 2 * r - 2e-6;
+  for (int k = 0; k < 216; ++k)
+    sim.particles().add({k, m, r, alumina.density_kg_per_m3, pitch * Vec3(k % 6, (k / 6) % 6, k / 36),
+                         0.2 * Vec3(u(rng), u(rng), u(rng)), 100.0 * Vec3(u(rng), u(rng), u(rng))});
+  ClusterRun out;
+  for (int s = 0; s < 400; ++s) {
+    sim.step();
+    const ContactTotals& totals = sim.contact_totals();
+    out.fewest_contacts = std::min(out.fewest_contacts, totals.pair_contacts);
+    out.most_contacts = std::max(out.most_contacts, totals.pair_contacts);
+    out.friction_energy_J += totals.friction_power_W * dt;
+  }
+  const ParticleStore& p = sim.particles();
+  for (ParticleId id = 0; id < 216; ++id) {
+    const std::size_t k = p.index_of(id);
+    out.x.push_back(p.position_m[k]);
+    out.v.push_back(p.velocity_m_per_s[k]);
+    out.w.push_back(p.angular_velocity_rad_per_s[k]);
+  }
+  out.bytes = sim.neighbours().memory_bytes();
+  return out;
+}
+}  // namespace
+
+// Dropping the parts a law does not use changes nothing but the memory: the same run, bitwise, as
+// with a wrapper that makes the batches and the neighbour list hold and carry all of them.
+TEST_CASE("Contact laws: the parts a law does not use change nothing when dropped", "[contact][neighbour]") {
+  const Material alumina{"alumina", 3600.0, 2.0e9, 0.25};
+  const Case cases[] = {{"Hertz, k_t = k_n/5 (LIGGGHTS' law)", NormalModel::hertz, false, TangentialModel::linear_ratio},
+                        {"incremental Hertz, k_t = k_n/5 (the study's)", NormalModel::hertz, true, TangentialModel::linear_ratio},
+                        {"Hertz, frictionless", NormalModel::hertz, false, TangentialModel::none}};
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const ContactLawSpec spec = spec_for(c, alumina);
+    const ClusterRun dropped = run_cluster(spec, false), held = run_cluster(spec, true);
+    CHECK(dropped.x == held.x);
+    CHECK(dropped.v == held.v);
+    CHECK(dropped.w == held.w);
+    // Not a trivial run: the block's 540 contacts open (and some close again), and slide.
+    INFO("pair contacts " << dropped.fewest_contacts << " to " << dropped.most_contacts << ", friction "
+                          << dropped.friction_energy_J << " J");
+    CHECK(dropped.most_contacts == 540);
+    CHECK(dropped.fewest_contacts < 400);
+    if (c.tangential != TangentialModel::none) CHECK(dropped.friction_energy_J > 0.0);
+    // The list's histories: 40 B per candidate held; 24 B (spring) or none kept.
+    const std::size_t saved_per_candidate = (c.tangential == TangentialModel::none ? 24 : 0) + (c.incremental ? 0 : 16);
+    if (saved_per_candidate == 0)
+      CHECK(dropped.bytes == held.bytes);
+    else
+      CHECK(dropped.bytes < held.bytes);
   }
 }

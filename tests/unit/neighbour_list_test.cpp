@@ -119,7 +119,7 @@ void tag_touching(const ParticleStore& p, NeighbourList& list) {
   for (std::size_t u = 0; u < list.pairs().size(); ++u) {
     const PairCandidate& c = list.pairs()[u];
     list.pair_touching()[u] = (p.position_m[c.i] - p.position_m[c.j]).norm() < p.radius_m[c.i] + p.radius_m[c.j];
-    list.pair_histories()[u] = list.pair_touching()[u] ? tagged_history(p.id[c.i], p.id[c.j]) : ContactHistory{};
+    list.set_pair_history(u, list.pair_touching()[u] ? tagged_history(p.id[c.i], p.id[c.j]) : ContactHistory{});
   }
   for (WallCandidate& c : list.wall_candidates()[0]) {
     c.touching = p.position_m[c.i].z() < p.radius_m[c.i];
@@ -127,8 +127,17 @@ void tag_touching(const ParticleStore& p, NeighbourList& list) {
   }
 }
 
-/// Every touching pair and wall contact holds its own history, seen from its current first partner.
-void check_histories(const ParticleStore& p, const NeighbourList& list) {
+/// Puts the store in a random order (as a spatial sort would, moving every particle).
+void shuffle(ParticleStore& p, unsigned seed) {
+  std::vector<std::uint32_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::shuffle(order.begin(), order.end(), std::mt19937(seed));
+  p.reorder(order);
+}
+
+/// Every touching pair and wall contact holds its own history, seen from its current first partner
+/// (the parts of the pairs' histories the list keeps; the others read as zero).
+void check_histories(const ParticleStore& p, const NeighbourList& list, bool springs = true, bool normals = true) {
   std::size_t touching = 0;
   for (std::size_t u = 0; u < list.pairs().size(); ++u) {
     const PairCandidate& c = list.pairs()[u];
@@ -138,10 +147,10 @@ void check_histories(const ParticleStore& p, const NeighbourList& list) {
     if (!should) continue;
     ++touching;
     const ContactHistory expected = tagged_history(p.id[c.i], p.id[c.j]);
-    const ContactHistory& h = list.pair_histories()[u];
-    CHECK(h.tangential_displacement_m == expected.tangential_displacement_m);
-    CHECK(h.normal_force_N == expected.normal_force_N);
-    CHECK(h.overlap_m == expected.overlap_m);
+    const ContactHistory h = list.pair_history(u);
+    CHECK(h.tangential_displacement_m == (springs ? expected.tangential_displacement_m : Vec3::Zero()));
+    CHECK(h.normal_force_N == (normals ? expected.normal_force_N : 0.0));
+    CHECK(h.overlap_m == (normals ? expected.overlap_m : 0.0));
   }
   for (const WallCandidate& c : list.wall_candidates()[0]) {
     const bool should = p.position_m[c.i].z() < p.radius_m[c.i];
@@ -169,12 +178,39 @@ TEST_CASE("Neighbour list keeps contact histories across a reorder of the store"
   NeighbourList list(2e-4);
   list.rebuild(row.particles, row.walls, 0.0);
   tag_touching(row.particles, list);
-  std::vector<std::uint32_t> order(row.particles.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::shuffle(order.begin(), order.end(), std::mt19937(5));
-  row.particles.reorder(order);
+  shuffle(row.particles, 5);
   list.rebuild(row.particles, row.walls, 0.0);
   check_histories(row.particles, list);
+}
+
+// A scene whose laws keep no normal history (or no spring) stores none: the list holds only the
+// parts it is told to keep, carries them over a reorder, and the others read as zero.
+TEST_CASE("Neighbour list keeps only the history parts its scene's laws use", "[neighbour][history]") {
+  for (const auto [springs, normals] : {std::pair{true, false}, std::pair{false, true}, std::pair{false, false}}) {
+    INFO("springs kept " << springs << ", normal histories kept " << normals);
+    Row row;
+    NeighbourList full(2e-4), part(2e-4);
+    full.rebuild(row.particles, row.walls, 0.0);
+    part.rebuild(row.particles, row.walls, 0.0);
+    part.keep_history(springs, normals);
+    tag_touching(row.particles, part);
+    shuffle(row.particles, 11);
+    full.rebuild(row.particles, row.walls, 0.0);
+    part.rebuild(row.particles, row.walls, 0.0);
+    check_histories(row.particles, part, springs, normals);
+    // 24 B per candidate for the spring, 16 B for the normal force and overlap (and the same
+    // share of the lists' room to grow, at most 1/16 more).
+    const std::size_t saved = (springs ? 0 : 24) + (normals ? 0 : 16), n = full.pairs().size();
+    CHECK(full.memory_bytes() - part.memory_bytes() >= saved * n);
+    CHECK(full.memory_bytes() - part.memory_bytes() <= saved * (n + n / 16 + 1));
+    // Taken up again, a part starts from zero; the other keeps its values.
+    part.keep_history(true, true);
+    for (std::size_t u = 0; u < part.pairs().size(); ++u) {
+      if (!springs) CHECK(part.pair_history(u).tangential_displacement_m == Vec3::Zero());
+      if (!normals) CHECK(part.pair_history(u).normal_force_N == 0.0);
+    }
+    check_histories(row.particles, part, springs, normals);
+  }
 }
 
 TEST_CASE("Rebuilding the neighbour list during contacts does not change the motion", "[neighbour][history]") {
@@ -267,10 +303,7 @@ TEST_CASE("Wall candidates over several chunks: the definition, in index order, 
       }
     }
     ParticleStore shuffled = p;
-    std::vector<std::uint32_t> order(p.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::shuffle(order.begin(), order.end(), std::mt19937(threads));
-    shuffled.reorder(order);
+    shuffle(shuffled, static_cast<unsigned>(threads));
     list.rebuild(shuffled, walls, 0.0, threads);
     std::size_t touching = 0;
     for (std::size_t w = 0; w < walls.size(); ++w)

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <string>
 
+#include "dem/contact/contact_batch.h"
 #include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 
@@ -66,7 +67,7 @@ void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vect
   for (std::size_t u = 0; u < pairs_.size(); ++u) {
     if (!pair_touching_[u]) continue;
     const std::uint32_t a = now_index[pairs_[u].i], b = now_index[pairs_[u].j];
-    const ContactHistory& h = pair_histories_[u];
+    const ContactHistory h = pair_history(u);
     kept_[kept_start_[std::min(a, b) + 1]++] = a < b ? Kept{b, h} : Kept{a, flipped(h)};
   }
   // kept_start_[k] .. kept_start_[k + 1] now holds the kept pairs whose first partner is k.
@@ -75,14 +76,14 @@ void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vect
   fit_room_with_headroom(pairs_, pairs_.size());
   grid_.find_pairs(p, skin_m_, pairs_, threads);
   assign_with_room(pair_touching_, pairs_.size(), std::uint8_t{0});
-  assign_with_room(pair_histories_, pairs_.size(), ContactHistory{});
+  assign_with_room(pair_history_values_, pairs_.size() * history_stride_, 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t u = 0; u < pairs_.size(); ++u) {
     const PairCandidate f = pairs_[u];
     for (std::uint32_t e = kept_start_[f.i]; e < kept_start_[f.i + 1]; ++e)
       if (kept_[e].partner == f.j) {
         pair_touching_[u] = 1;
-        pair_histories_[u] = kept_[e].history;
+        set_pair_history(u, kept_[e].history);
         break;
       }
   }
@@ -147,6 +148,70 @@ void NeighbourList::build_wall_candidates(const ParticleStore& p, const std::vec
   }
 }
 
+ContactHistory NeighbourList::pair_history(std::size_t u) const {
+  if (keeps_spring_) return keeps_normal_ ? pair_history_kept<true, true>(u) : pair_history_kept<true, false>(u);
+  return keeps_normal_ ? pair_history_kept<false, true>(u) : ContactHistory{};
+}
+
+void NeighbourList::set_pair_history(std::size_t u, const ContactHistory& h) {
+  double* v = pair_history_values_.data() + u * history_stride_;
+  if (keeps_spring_) {
+    v[0] = h.tangential_displacement_m.x();
+    v[1] = h.tangential_displacement_m.y();
+    v[2] = h.tangential_displacement_m.z();
+    v += 3;
+  }
+  if (keeps_normal_) {
+    v[0] = h.normal_force_N;
+    v[1] = h.overlap_m;
+  }
+}
+
+template <bool Spring, bool Normal>
+void NeighbourList::store_pair_histories_kept(const ContactColumns& b, std::span<const std::uint32_t> slots) {
+  using F = ContactField;
+  constexpr std::size_t stride = record_values(Spring, Normal), at = Spring ? 3 : 0;
+  const double *sx = b[F::spring_x], *sy = b[F::spring_y], *sz = b[F::spring_z];
+  const double *force = b[F::history_normal_force_N], *overlap = b[F::history_overlap_m];
+  double* values = pair_history_values_.data();
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    double* v = values + std::size_t{slots[k]} * stride;
+    if constexpr (Spring) {
+      v[0] = sx[k];
+      v[1] = sy[k];
+      v[2] = sz[k];
+    }
+    if constexpr (Normal) {
+      v[at] = force[k];
+      v[at + 1] = overlap[k];
+    }
+  }
+}
+
+void NeighbourList::store_pair_histories(const ContactColumns& b, std::span<const std::uint32_t> slots) {
+  // One loop per layout, known to the compiler, not a test of the parts per contact: this runs
+  // for every contact of every step.
+  if (keeps_spring_ && keeps_normal_)
+    store_pair_histories_kept<true, true>(b, slots);
+  else if (keeps_spring_)
+    store_pair_histories_kept<true, false>(b, slots);
+  else if (keeps_normal_)
+    store_pair_histories_kept<false, true>(b, slots);
+}
+
+void NeighbourList::keep_history(bool tangential_spring, bool normal_history) {
+  if (tangential_spring == keeps_spring_ && normal_history == keeps_normal_) return;
+  // Laid out again (rarely: when the scene's laws change): the parts kept on are copied, a part
+  // added starts from zero (pair_history reads a part not kept as zero).
+  std::vector<ContactHistory> histories(pairs_.size());
+  for (std::size_t u = 0; u < pairs_.size(); ++u) histories[u] = pair_history(u);
+  keeps_spring_ = tangential_spring;
+  keeps_normal_ = normal_history;
+  history_stride_ = record_values(tangential_spring, normal_history);
+  std::vector<double>(pairs_.size() * history_stride_, 0.0).swap(pair_history_values_);
+  for (std::size_t u = 0; u < pairs_.size(); ++u) set_pair_history(u, histories[u]);
+}
+
 std::vector<std::uint32_t> NeighbourList::spatial_order(const ParticleStore& p) {
   std::vector<std::uint32_t> order;
   grid_.cell_order(p, skin_m_, order);
@@ -154,7 +219,7 @@ std::vector<std::uint32_t> NeighbourList::spatial_order(const ParticleStore& p) 
 }
 
 std::size_t NeighbourList::memory_bytes() const {
-  std::size_t bytes = heap_bytes(pairs_) + heap_bytes(pair_touching_) + heap_bytes(pair_histories_) +
+  std::size_t bytes = heap_bytes(pairs_) + heap_bytes(pair_touching_) + heap_bytes(pair_history_values_) +
                       heap_bytes(position_at_build_m_) + heap_bytes(id_at_build_) + heap_bytes(kept_start_) +
                       heap_bytes(kept_) + heap_bytes(wall_flag_) + grid_.memory_bytes();
   for (const auto& list : wall_candidates_) bytes += heap_bytes(list);

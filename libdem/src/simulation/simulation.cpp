@@ -45,19 +45,19 @@ void Simulation::Group::restart() {
   const std::size_t wanted = last == 0 ? 0 : last + last / 16 + 8;  // no room kept for a group that stays empty
   batch.clear_and_fit(wanted);
   refs.clear();
-  history_home.clear();
+  history_slot.clear();
   fit_room(refs, wanted);
-  fit_room(history_home, wanted);
+  fit_room(history_slot, wanted);
 }
 
 void Simulation::Group::clear() {
   batch.clear();
   refs.clear();
-  history_home.clear();
+  history_slot.clear();
 }
 
 std::size_t Simulation::Group::memory_bytes() const {
-  return batch.memory_bytes() + heap_bytes(refs) + heap_bytes(history_home);
+  return batch.memory_bytes() + heap_bytes(refs) + heap_bytes(history_slot);
 }
 
 Simulation::Simulation(SimulationSettings settings) : settings_(settings) {
@@ -134,6 +134,7 @@ void Simulation::rebuild_neighbours() {
     p.reorder(neighbours_->spatial_order(p));
     rebuilds_since_sort_ = 0;
   }
+  keep_used_histories();  // before the first build too: it then lays the histories out once
   neighbours_->rebuild(p, walls_, time_s_, threads_for_step());
   ++rebuilds_since_sort_;
   rebuild_due_ = false;
@@ -442,7 +443,7 @@ void Simulation::compute_forces(ThenMove then) {
   plan_work();
   records_kept_ = settings_.keep_contact_records;
   auto prepare = [&](Group& g, std::size_t interaction) {
-    g.batch.set_relative_rotation(interactions_.law(static_cast<int>(interaction)).uses_relative_rotation());
+    g.batch.set_relative_rotation(interactions_.law(static_cast<int>(interaction)).fields_used().relative_rotation);
     g.batch.set_time_step_s(settings_.time_step_s);
   };
   groups_.resize(records_kept_ ? items_.size() * interactions : 0);
@@ -452,6 +453,8 @@ void Simulation::compute_forces(ThenMove then) {
   }
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
+  keep_used_histories();  // the laws may have changed since the last rebuild
+  const GatherPairs gather_pairs = gather_pairs_for(*neighbours_);
   fit_share_buffers();
   plan_sums(threads);
   for (int r = 0; r < shares; ++r) {  // by share, not by thread: the same additions on any number of threads
@@ -490,7 +493,7 @@ void Simulation::compute_forces(ThenMove then) {
       for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) {
         // Just ahead of the item, so that the zeroed lines are still in cache when its loads come.
         zero_direct_loads(share, std::size_t{pair_item_reach_[q].last} + 1);
-        gather_pair_contacts(q, share, state);
+        (this->*gather_pairs)(q, share, state);
         evaluate_item(q, share, state);
       }
       zero_direct_loads(share, share.direct_last);  // those no pair item reaches (walls only, or none)
@@ -571,29 +574,55 @@ void Simulation::require_contact_records() const {
   throw SimulationError(os.str());
 }
 
+void Simulation::keep_used_histories() {
+  bool springs = false, normal_histories = false;
+  for (std::size_t g = 0; g < interactions_.size(); ++g) {
+    const ContactFieldsUsed used = interactions_.law(int(g)).fields_used();
+    springs = springs || used.tangential_spring;
+    normal_histories = normal_histories || used.normal_history;
+  }
+  neighbours_->keep_history(springs, normal_histories);
+}
+
+Simulation::GatherPairs Simulation::gather_pairs_for(const NeighbourList& list) const {
+  if (list.keeps_spring())
+    return list.keeps_normal_history() ? &Simulation::gather_pair_contacts<true, true>
+                                       : &Simulation::gather_pair_contacts<true, false>;
+  return list.keeps_normal_history() ? &Simulation::gather_pair_contacts<false, true>
+                                     : &Simulation::gather_pair_contacts<false, false>;
+}
+
+template <bool Spring, bool Normal>
 void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state) {
   const ParticleStore& p = particles_;
   const std::vector<PairCandidate>& pairs = neighbours_->pairs();
-  std::vector<std::uint8_t>& touching = neighbours_->pair_touching();
-  std::vector<ContactHistory>& histories = neighbours_->pair_histories();
+  NeighbourList& list = *neighbours_;
+  std::vector<std::uint8_t>& touching = list.pair_touching();
   // First the test of every candidate, without a branch on its outcome (a quarter of them touch,
-  // unpredictably): the touching ones are listed, and those that stopped touching are reset.
+  // unpredictably): the touching ones are listed, and those that stopped touching are marked so.
+  // A pair's stored history counts only while it touches: a contact that begins starts from zero.
   const WorkItem& work = items_[item];
   std::vector<std::uint32_t>& touch = state.touching_candidates;
   touch.resize(work.end - work.begin);
   std::size_t count = 0;
-  for (std::size_t u = work.begin; u < work.end; ++u) {
-    const PairCandidate c = pairs[u];
-    const double reach = p.radius_m[c.i] + p.radius_m[c.j];
-    const bool now = (p.position_m[c.i] - p.position_m[c.j]).squaredNorm() < reach * reach;
-    touch[count] = static_cast<std::uint32_t>(u);
-    count += now;
-    if (touching[u] && !now) {
-      touching[u] = 0;
-      histories[u] = ContactHistory{};
+  {
+    // The arrays as local pointers: the byte stores into `touching` may alias anything, and would
+    // otherwise make the loop load every vector's data pointer again after each of them.
+    const PairCandidate* candidate = pairs.data();
+    const double* radius_m = p.radius_m.data();
+    const Vec3* position_m = p.position_m.data();
+    std::uint8_t* touched = touching.data();
+    std::uint32_t* listed = touch.data();
+    for (std::size_t u = work.begin, end = work.end; u < end; ++u) {
+      const PairCandidate c = candidate[u];
+      const double reach = radius_m[c.i] + radius_m[c.j];
+      const bool now = (position_m[c.i] - position_m[c.j]).squaredNorm() < reach * reach;
+      listed[count] = static_cast<std::uint32_t>(u);
+      count += now;
+      if (touched[u] && !now) touched[u] = 0;
     }
   }
-  for (std::size_t m = 0; m < count; ++m) __builtin_prefetch(&histories[touch[m]], 1);
+  for (std::size_t m = 0; m < count; ++m) list.prefetch_pair_history_kept<Spring, Normal>(touch[m]);
   for (std::size_t m = 0; m < count; ++m) {
     const std::uint32_t u = touch[m];
     const PairCandidate c = pairs[u];
@@ -602,6 +631,7 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
       share.missing_pair = std::min<std::size_t>(share.missing_pair, u);
       continue;
     }
+    const bool continues = touching[u] != 0;
     touching[u] = 1;
     const Vec3 d = p.position_m[c.i] - p.position_m[c.j];
     const double reach = p.radius_m[c.i] + p.radius_m[c.j];
@@ -622,8 +652,8 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
     k.effective_radius_m = p.radius_m[c.i] * p.radius_m[c.j] / reach;
     k.effective_mass_kg = p.effective_mass_kg(c.i, c.j);
     Group& group = item_groups(item, state)[g];
-    group.batch.append(k, histories[u]);
-    group.history_home.push_back(&histories[u]);
+    group.batch.append(k, continues ? list.pair_history_kept<Spring, Normal>(u) : ContactHistory{});
+    group.history_slot.push_back(u);
     group.refs.push_back({c.i, c.j, ContactRef::no_wall, lever_i, lever_j});
   }
 }
@@ -677,7 +707,7 @@ void Simulation::gather_wall_contacts(std::size_t item, ForceShare& share, Threa
     kin.effective_mass_kg = p.mass_kg[c.i];
     Group& group = item_groups(item, state)[g];
     group.batch.append(kin, c.history);
-    group.history_home.push_back(&c.history);
+    group.history_slot.push_back(static_cast<std::uint32_t>(k));
     group.refs.push_back({c.i, 0, static_cast<std::uint32_t>(w), lever_i, 0.0});
   }
 }
@@ -695,7 +725,12 @@ void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState&
       group.batch.clear_results();
     }
     const ContactColumns columns = group.batch.columns();
-    for (std::size_t k = 0; k < group.batch.size(); ++k) *group.history_home[k] = columns.history(k);
+    if (item < pair_items_) {
+      neighbours_->store_pair_histories(columns, group.history_slot);
+    } else {
+      std::vector<WallCandidate>& list = neighbours_->wall_candidates()[static_cast<std::size_t>(items_[item].wall)];
+      for (std::size_t k = 0; k < group.batch.size(); ++k) list[group.history_slot[k]].history = columns.history(k);
+    }
     add_loads(group, share);
     using F = ContactField;
     (item < pair_items_ ? tally.pair_contacts : tally.wall_contacts) += group.batch.size();

@@ -20,6 +20,7 @@ class BorrowedLaw final : public ContactLaw {
   explicit BorrowedLaw(const ContactLaw& law) : law_(law) {}
   void evaluate(ContactBatch& batch) const override { law_.evaluate(batch); }
   bool produces_torque() const override { return law_.produces_torque(); }
+  ContactFieldsUsed fields_used() const override { return law_.fields_used(); }
   double stiffness_N_per_m(double effective_radius_m, double overlap_m) const override {
     return law_.stiffness_N_per_m(effective_radius_m, overlap_m);
   }

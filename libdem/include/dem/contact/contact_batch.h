@@ -26,7 +26,7 @@ enum class ContactField : std::size_t {
 };
 
 /// Whether a batch holds the relative angular velocity and the extra torque (six arrays, 48 B per
-/// contact): only for laws that read the one or return the other (ContactLaw::uses_relative_rotation).
+/// contact): only for laws that read the one or return the other (ContactLaw::fields_used).
 inline bool is_relative_rotation_field(ContactField f) {
   return (f >= ContactField::relative_angular_velocity_x && f <= ContactField::relative_angular_velocity_z) ||
          (f >= ContactField::extra_torque_x && f <= ContactField::extra_torque_z);

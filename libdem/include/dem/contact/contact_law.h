@@ -9,6 +9,14 @@
 
 namespace dem {
 
+/// The optional parts of a contact's data that only some laws need (ContactLaw::fields_used).
+struct ContactFieldsUsed {
+  bool relative_rotation = true;  ///< relative angular velocity and extra torque (rolling, twisting)
+  bool tangential_spring = true;  ///< ContactHistory::tangential_displacement_m
+  bool normal_history = true;     ///< ContactHistory::normal_force_N and overlap_m (an incremental normal force)
+  bool operator==(const ContactFieldsUsed&) const = default;
+};
+
 class ContactLaw {
  public:
   virtual ~ContactLaw() = default;
@@ -19,10 +27,12 @@ class ContactLaw {
   /// Whether a contact can get a tangential force or an extra torque. A scene whose laws all
   /// return false skips the torque sums and the spin update.
   virtual bool produces_torque() const { return true; }
-  /// Whether the law reads the relative angular velocity or returns an extra torque (rolling or
-  /// twisting resistance). A law that does neither saves six arrays (48 B) per contact of its
-  /// batches; they then read as zero, in for_each_contact too.
-  virtual bool uses_relative_rotation() const { return true; }
+  /// Which optional parts of a contact the law reads or writes. A law without rolling or twisting
+  /// terms saves six arrays (48 B) per contact of its batches; they then read as zero, in
+  /// for_each_contact too. A history part that no law of a scene uses is not kept between steps:
+  /// the neighbour list stores 24 B (spring) and 16 B (normal force and overlap) less per
+  /// candidate pair, and the law sees it as zero at every step.
+  virtual ContactFieldsUsed fields_used() const { return {}; }
   /// Largest contact stiffness the law reaches at the given overlap (N/m); for stability checks.
   virtual double stiffness_N_per_m(double effective_radius_m, double overlap_m) const = 0;
 };

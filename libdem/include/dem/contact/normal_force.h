@@ -18,14 +18,12 @@ struct NormalElastic {
 struct HertzNormal {
   double effective_modulus_Pa;
 
-  /// The force at overlap_m (the history is not needed: the arguments keep one signature for all models).
-  NormalElastic elastic(double effective_radius_m, double overlap_m, double&, double&) const {
+  static constexpr bool keeps_history = false;  ///< the force follows from the overlap alone
+
+  NormalElastic elastic(double effective_radius_m, double overlap_m) const {
     const double stiffness = stiffness_N_per_m(effective_radius_m, overlap_m);
     const double force = stiffness * overlap_m * (2.0 / 3.0);
     return {force, stiffness, 0.4 * force * overlap_m};
-  }
-  NormalElastic elastic(const ContactKinematics& c, ContactHistory& h) const {
-    return elastic(c.effective_radius_m, c.overlap_m, h.normal_force_N, h.overlap_m);
   }
   double stiffness_N_per_m(double effective_radius_m, double overlap_m) const {
     return 2.0 * effective_modulus_Pa * std::sqrt(effective_radius_m * overlap_m);
@@ -38,10 +36,11 @@ struct HertzNormal {
 /// loop would stop it from vectorising.
 struct IncrementalHertzNormal {
   HertzNormal hertz;
+  static constexpr bool keeps_history = true;  ///< ContactHistory::normal_force_N and overlap_m
 
   NormalElastic elastic(double effective_radius_m, double overlap_m, double& history_force_N,
                         double& history_overlap_m) const {
-    const NormalElastic total = hertz.elastic(effective_radius_m, overlap_m, history_force_N, history_overlap_m);
+    const NormalElastic total = hertz.elastic(effective_radius_m, overlap_m);
     const double force = std::max(0.0, history_force_N + total.stiffness_N_per_m * (overlap_m - history_overlap_m));
     history_force_N = force;
     history_overlap_m = overlap_m;
@@ -55,8 +54,9 @@ struct IncrementalHertzNormal {
 /// Linear spring: F = k_n delta.
 struct LinearNormal {
   double stiffness_N_per_m_;
+  static constexpr bool keeps_history = false;
 
-  NormalElastic elastic(double, double overlap_m, double&, double&) const {
+  NormalElastic elastic(double, double overlap_m) const {
     return {stiffness_N_per_m_ * overlap_m, stiffness_N_per_m_, 0.5 * stiffness_N_per_m_ * overlap_m * overlap_m};
   }
   double stiffness_N_per_m(double, double) const { return stiffness_N_per_m_; }

@@ -49,7 +49,11 @@ class SpringDashpotLaw final : public ContactLaw {
     const double mu = friction_, root_ratio = root_ratio_;
     DEM_INDEPENDENT_ITERATIONS
     for (std::size_t k = 0; k < n; ++k) {
-      const NormalElastic elastic = normal_part.elastic(radius[k], overlap[k], history_force[k], history_overlap[k]);
+      NormalElastic elastic;
+      if constexpr (Normal::keeps_history)
+        elastic = normal_part.elastic(radius[k], overlap[k], history_force[k], history_overlap[k]);
+      else
+        elastic = normal_part.elastic(radius[k], overlap[k]);
       const double root_mass_stiffness = std::sqrt(mass[k] * elastic.stiffness_N_per_m);
       const double c_n = dashpots.normal.from_root(root_mass_stiffness);
       const double f_n = elastic.force_N + c_n * rate[k];
@@ -98,7 +102,9 @@ class SpringDashpotLaw final : public ContactLaw {
     return normal_.stiffness_N_per_m(effective_radius_m, overlap_m);
   }
   bool produces_torque() const override { return Tangential::active; }
-  bool uses_relative_rotation() const override { return false; }
+  ContactFieldsUsed fields_used() const override {
+    return {.relative_rotation = false, .tangential_spring = Tangential::active, .normal_history = Normal::keeps_history};
+  }
 
  private:
   Normal normal_;

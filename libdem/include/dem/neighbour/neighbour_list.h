@@ -13,15 +13,17 @@
 
 namespace dem {
 
+struct ContactColumns;
+
 /// A candidate pair (dense indices, i < j). Its state is in NeighbourList::pair_touching() and
-/// pair_histories() at the same index: the force pass streams the indices of every candidate each
+/// pair_history() at the same index: the force pass streams the indices of every candidate each
 /// step, and touches the histories only of those that touch (a quarter of them in a dense packing).
 using PairCandidate = IndexPair;
 
 struct WallCandidate {
   std::uint32_t i;  ///< dense particle index
   bool touching = false;
-  ContactHistory history;
+  ContactHistory history;  ///< whole, whatever the laws use: wall candidates are few beside the pairs
 };
 
 class NeighbourList {
@@ -50,9 +52,37 @@ class NeighbourList {
   /// pair_touching()[u]: whether pairs()[u] touched at the last force evaluation (0 or 1).
   std::vector<std::uint8_t>& pair_touching() { return pair_touching_; }
   const std::vector<std::uint8_t>& pair_touching() const { return pair_touching_; }
-  /// pair_histories()[u]: the history of pairs()[u], seen from its i (zero while not touching).
-  std::vector<ContactHistory>& pair_histories() { return pair_histories_; }
-  const std::vector<ContactHistory>& pair_histories() const { return pair_histories_; }
+  /// Which parts of the pairs' histories the list keeps: the union over the scene's laws
+  /// (ContactLaw::fields_used). A part not kept takes no memory and reads as zero; a part taken
+  /// up again starts from zero. Both are kept until told otherwise.
+  void keep_history(bool tangential_spring, bool normal_history);
+  /// The history of pairs()[u], seen from its i: only meaningful while pair_touching()[u] (a
+  /// contact that ends keeps its last one until a rebuild; one that begins starts from zero).
+  ContactHistory pair_history(std::size_t u) const;
+  /// Stores the parts of h the list keeps.
+  void set_pair_history(std::size_t u, const ContactHistory& h);
+  bool keeps_spring() const { return keeps_spring_; }
+  bool keeps_normal_history() const { return keeps_normal_; }
+  /// pair_history(u) with the parts kept known to the compiler, for the force pass: valid only
+  /// while keeps_spring() == Spring and keeps_normal_history() == Normal.
+  template <bool Spring, bool Normal>
+  ContactHistory pair_history_kept(std::size_t u) const {
+    ContactHistory h;
+    const double* v = pair_history_values_.data() + u * record_values(Spring, Normal);
+    if constexpr (Spring) h.tangential_displacement_m = Vec3(v[0], v[1], v[2]);
+    if constexpr (Normal) {
+      h.normal_force_N = v[Spring ? 3 : 0];
+      h.overlap_m = v[Spring ? 4 : 1];
+    }
+    return h;
+  }
+  template <bool Spring, bool Normal>
+  void prefetch_pair_history_kept(std::size_t u) const {
+    if constexpr (Spring || Normal)
+      __builtin_prefetch(pair_history_values_.data() + u * record_values(Spring, Normal), 1);
+  }
+  /// set_pair_history(slots[k], batch.history(k)) for every k of slots.
+  void store_pair_histories(const ContactColumns& batch, std::span<const std::uint32_t> slots);
   /// wall_candidates()[w]: particles near wall w.
   std::vector<std::vector<WallCandidate>>& wall_candidates() { return wall_candidates_; }
   const std::vector<std::vector<WallCandidate>>& wall_candidates() const { return wall_candidates_; }
@@ -74,7 +104,16 @@ class NeighbourList {
   CellGrid grid_;
   std::vector<PairCandidate> pairs_;
   std::vector<std::uint8_t> pair_touching_;
-  std::vector<ContactHistory> pair_histories_;
+  /// Values per pair: the spring's 3, the normal force and overlap's 2.
+  static constexpr std::size_t record_values(bool spring, bool normal) { return (spring ? 3 : 0) + (normal ? 2 : 0); }
+  template <bool Spring, bool Normal>
+  void store_pair_histories_kept(const ContactColumns& batch, std::span<const std::uint32_t> slots);
+  // The pairs' histories, history_stride_ values per pair, next to each other (one cache line
+  // for most touching pairs): the spring (3 values, m) if kept, then the normal force (N) and the
+  // overlap (m) if kept.
+  std::vector<double> pair_history_values_;
+  bool keeps_spring_ = true, keeps_normal_ = true;
+  std::size_t history_stride_ = 5;
   std::vector<std::vector<WallCandidate>> wall_candidates_;
   std::vector<Vec3> position_at_build_m_;
   std::vector<ParticleId> id_at_build_;  ///< who was at each dense index at the last build

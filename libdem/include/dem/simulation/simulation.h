@@ -146,9 +146,10 @@ class Simulation {
   struct Group {
     ContactBatch batch;
     std::vector<ContactRef> refs;
-    /// Where each contact's history lives between steps (the neighbour list's candidate): the
-    /// batch holds a copy for the law, written back after it.
-    std::vector<ContactHistory*> history_home;
+    /// Where each contact's history lives between steps, its candidate's index in the neighbour
+    /// list (pairs(), or the item's wall's wall_candidates()): the batch holds a copy for the
+    /// law, written back after it.
+    std::vector<std::uint32_t> history_slot;
     /// Empties the group for a new step, its capacity fitted to the contacts of the last one.
     void restart();
     /// Empties the group, keeping its capacity (a scratch group, between two items).
@@ -195,6 +196,8 @@ class Simulation {
   int threads_for_step() const;
   void start();
   void rebuild_neighbours();
+  /// Tells the neighbour list which history parts the scene's laws use (ContactLaw::fields_used).
+  void keep_used_histories();
   void apply_motions();
   void kick_drift_half();
   void compute_forces(ThenMove then);
@@ -221,7 +224,12 @@ class Simulation {
   Group* item_groups(std::size_t item, ThreadState& state) {
     return records_kept_ ? &groups_[group_index(item, 0)] : state.scratch.data();
   }
+  /// The touching pairs of a pair item into its groups. One instantiation per layout of the
+  /// neighbour list's histories (the parts it keeps), chosen once per step (gather_pairs_for).
+  template <bool Spring, bool Normal>
   void gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state);
+  using GatherPairs = void (Simulation::*)(std::size_t, ForceShare&, ThreadState&);
+  GatherPairs gather_pairs_for(const NeighbourList& list) const;
   void gather_wall_contacts(std::size_t item, ForceShare& share, ThreadState& state);
   /// Runs the laws on the item's groups, writes the histories back, adds the loads and tallies
   /// the item's totals.
