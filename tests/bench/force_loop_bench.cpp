@@ -133,7 +133,17 @@ void BM_step_size_ratio(benchmark::State& state) {
     state.SetIterationTime(sized_s * static_cast<double>(steps_for(n) * n));
   }
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-  state.counters["cost_vs_20000"] = ratios[ratios.size() / 2];
+  const double cost_ratio = ratios[ratios.size() / 2];
+  state.counters["cost_vs_20000"] = cost_ratio;
+  // The small packings have a larger surface share, fewer contacts per ball (4.83 at 2,000 balls
+  // against 5.21 at 20,000): the same ratio per pair contact separates that from the size. (Each
+  // step starts from the same state, so the counts are those of every timed step.)
+  auto contacts_per_ball = [](const PackedScene& s, std::size_t balls) {
+    return static_cast<double>(s.sim->contact_totals().pair_contacts) / static_cast<double>(balls);
+  };
+  const double contacts_ratio = contacts_per_ball(sized, n) / contacts_per_ball(reference, force_loop_particles);
+  state.counters["contacts_per_ball_vs_20000"] = contacts_ratio;
+  state.counters["cost_per_contact_vs_20000"] = cost_ratio / contacts_ratio;
 }
 
 BENCHMARK_CAPTURE(BM_contact_law, hertz_ratio, LawCase::hertz_ratio);
