@@ -142,8 +142,10 @@ class Simulation {
 
  private:
   /// The touching contacts of one work item (a chunk of candidates) and one interaction; in
-  /// groups_ by item, then interaction, whatever the number of threads.
-  struct Group {
+  /// groups_ by item, then interaction, whatever the number of threads. On cache lines of its
+  /// own: every contact appended writes its sizes, and two threads' scratch groups would
+  /// otherwise share the line where their allocations meet.
+  struct alignas(64) Group {
     ContactBatch batch;
     std::vector<ContactRef> refs;
     /// Where each contact's history lives between steps, its candidate's index in the neighbour
