@@ -164,8 +164,9 @@ class Simulation {
   /// threads. A share's items are the pairs of one region of the store
   /// (cell order: one part of the bed) and the wall candidates of its particles, so its buffer
   /// covers only the particles its items reach (a region and the cells next to it), not the
-  /// whole store. Zero between steps.
-  struct ForceShare {
+  /// whole store. Zero between steps. On cache lines of its own, as Group: its thread writes
+  /// direct_zeroed at every item.
+  struct alignas(64) ForceShare {
     std::vector<Vec3> force_N, torque_N_m;  ///< of particles first_particle, first_particle + 1, ...
     std::uint32_t first_particle = 0;
     /// Particles [direct_first, direct_last) of the region, which no other share reaches, take
@@ -182,8 +183,9 @@ class Simulation {
   /// What follows the force sum for each integrated particle.
   enum class ThenMove { nothing, half_kick, kick_drift, drift_kick };
 
-  /// One thread's scratch in the force pass, and whether a particle it moved left the skin.
-  struct ThreadState {
+  /// One thread's scratch in the force pass, and whether a particle it moved left the skin. On
+  /// cache lines of its own, as Group: the threads' states lie next to each other.
+  struct alignas(64) ThreadState {
     bool moved_too_far = false;
     double share_s = 0.0;  ///< seconds of the last pass's items and early runs (with balance_threads_by_time)
     std::vector<std::uint32_t> touching_candidates;  ///< scratch of gather_pair_contacts
