@@ -316,11 +316,12 @@ TEST_CASE("Contact laws: the parts a law does not use change nothing when droppe
     CHECK(dropped.most_contacts == 540);
     CHECK(dropped.fewest_contacts < 400);
     if (c.tangential != TangentialModel::none) CHECK(dropped.friction_energy_J > 0.0);
-    // The list's histories: 40 B per candidate held; 24 B (spring) or none kept.
-    const std::size_t saved_per_candidate = (c.tangential == TangentialModel::none ? 24 : 0) + (c.incremental ? 0 : 16);
-    if (saved_per_candidate == 0)
-      CHECK(dropped.bytes == held.bytes);
-    else
+    // The list's histories: 40 B per candidate held; less when the law drops the spring or the
+    // normal history.
+    const bool drops_a_part = c.tangential == TangentialModel::none || !c.incremental;
+    if (drops_a_part)
       CHECK(dropped.bytes < held.bytes);
+    else
+      CHECK(dropped.bytes == held.bytes);
   }
 }

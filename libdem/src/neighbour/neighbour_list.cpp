@@ -76,7 +76,7 @@ void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vect
   fit_room_with_headroom(pairs_, pairs_.size());
   grid_.find_pairs(p, skin_m_, pairs_, threads);
   assign_with_room(pair_touching_, pairs_.size(), std::uint8_t{0});
-  assign_with_room(pair_history_values_, pairs_.size() * history_stride_, 0.0);
+  assign_with_room(pair_history_values_, pairs_.size() * record_values(keeps_spring_, keeps_normal_), 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t u = 0; u < pairs_.size(); ++u) {
     const PairCandidate f = pairs_[u];
@@ -148,55 +148,13 @@ void NeighbourList::build_wall_candidates(const ParticleStore& p, const std::vec
   }
 }
 
-ContactHistory NeighbourList::pair_history(std::size_t u) const {
-  if (keeps_spring_) return keeps_normal_ ? pair_history_kept<true, true>(u) : pair_history_kept<true, false>(u);
-  return keeps_normal_ ? pair_history_kept<false, true>(u) : ContactHistory{};
-}
-
-void NeighbourList::set_pair_history(std::size_t u, const ContactHistory& h) {
-  double* v = pair_history_values_.data() + u * history_stride_;
-  if (keeps_spring_) {
-    v[0] = h.tangential_displacement_m.x();
-    v[1] = h.tangential_displacement_m.y();
-    v[2] = h.tangential_displacement_m.z();
-    v += 3;
-  }
-  if (keeps_normal_) {
-    v[0] = h.normal_force_N;
-    v[1] = h.overlap_m;
-  }
-}
-
-template <bool Spring, bool Normal>
-void NeighbourList::store_pair_histories_kept(const ContactColumns& b, std::span<const std::uint32_t> slots) {
-  using F = ContactField;
-  constexpr std::size_t stride = record_values(Spring, Normal), at = Spring ? 3 : 0;
-  const double *sx = b[F::spring_x], *sy = b[F::spring_y], *sz = b[F::spring_z];
-  const double *force = b[F::history_normal_force_N], *overlap = b[F::history_overlap_m];
-  double* values = pair_history_values_.data();
-  for (std::size_t k = 0; k < slots.size(); ++k) {
-    double* v = values + std::size_t{slots[k]} * stride;
-    if constexpr (Spring) {
-      v[0] = sx[k];
-      v[1] = sy[k];
-      v[2] = sz[k];
-    }
-    if constexpr (Normal) {
-      v[at] = force[k];
-      v[at + 1] = overlap[k];
-    }
-  }
-}
-
 void NeighbourList::store_pair_histories(const ContactColumns& b, std::span<const std::uint32_t> slots) {
   // One loop per layout, known to the compiler, not a test of the parts per contact: this runs
   // for every contact of every step.
-  if (keeps_spring_ && keeps_normal_)
-    store_pair_histories_kept<true, true>(b, slots);
-  else if (keeps_spring_)
-    store_pair_histories_kept<true, false>(b, slots);
-  else if (keeps_normal_)
-    store_pair_histories_kept<false, true>(b, slots);
+  with_history_layout([&](auto spring, auto normal) {
+    for (std::size_t k = 0; k < slots.size(); ++k)
+      set_pair_history_kept<decltype(spring)::value, decltype(normal)::value>(slots[k], b.history(k));
+  });
 }
 
 void NeighbourList::keep_history(bool tangential_spring, bool normal_history) {
@@ -207,8 +165,7 @@ void NeighbourList::keep_history(bool tangential_spring, bool normal_history) {
   for (std::size_t u = 0; u < pairs_.size(); ++u) histories[u] = pair_history(u);
   keeps_spring_ = tangential_spring;
   keeps_normal_ = normal_history;
-  history_stride_ = record_values(tangential_spring, normal_history);
-  std::vector<double>(pairs_.size() * history_stride_, 0.0).swap(pair_history_values_);
+  std::vector<double>(pairs_.size() * record_values(tangential_spring, normal_history), 0.0).swap(pair_history_values_);
   for (std::size_t u = 0; u < pairs_.size(); ++u) set_pair_history(u, histories[u]);
 }
 

@@ -585,11 +585,9 @@ void Simulation::keep_used_histories() {
 }
 
 Simulation::GatherPairs Simulation::gather_pairs_for(const NeighbourList& list) const {
-  if (list.keeps_spring())
-    return list.keeps_normal_history() ? &Simulation::gather_pair_contacts<true, true>
-                                       : &Simulation::gather_pair_contacts<true, false>;
-  return list.keeps_normal_history() ? &Simulation::gather_pair_contacts<false, true>
-                                     : &Simulation::gather_pair_contacts<false, false>;
+  return list.with_history_layout([](auto spring, auto normal) -> GatherPairs {
+    return &Simulation::gather_pair_contacts<decltype(spring)::value, decltype(normal)::value>;
+  });
 }
 
 template <bool Spring, bool Normal>

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "dem/contact/contact_state.h"
@@ -56,15 +57,32 @@ class NeighbourList {
   /// (ContactLaw::fields_used). A part not kept takes no memory and reads as zero; a part taken
   /// up again starts from zero. Both are kept until told otherwise.
   void keep_history(bool tangential_spring, bool normal_history);
+  /// f(spring, normal), each a std::bool_constant: whether the list keeps the spring and the
+  /// normal history, as constants for code that runs per contact (the force pass is compiled
+  /// once per layout). The *_kept functions below are valid only for the layout given.
+  template <class F>
+  decltype(auto) with_history_layout(F&& f) const {
+    using Kept = std::true_type;
+    using Not = std::false_type;
+    if (keeps_spring_) return keeps_normal_ ? f(Kept{}, Kept{}) : f(Kept{}, Not{});
+    return keeps_normal_ ? f(Not{}, Kept{}) : f(Not{}, Not{});
+  }
   /// The history of pairs()[u], seen from its i: only meaningful while pair_touching()[u] (a
   /// contact that ends keeps its last one until a rebuild; one that begins starts from zero).
-  ContactHistory pair_history(std::size_t u) const;
+  ContactHistory pair_history(std::size_t u) const {
+    return with_history_layout([&](auto spring, auto normal) {
+      return pair_history_kept<decltype(spring)::value, decltype(normal)::value>(u);
+    });
+  }
   /// Stores the parts of h the list keeps.
-  void set_pair_history(std::size_t u, const ContactHistory& h);
-  bool keeps_spring() const { return keeps_spring_; }
-  bool keeps_normal_history() const { return keeps_normal_; }
-  /// pair_history(u) with the parts kept known to the compiler, for the force pass: valid only
-  /// while keeps_spring() == Spring and keeps_normal_history() == Normal.
+  void set_pair_history(std::size_t u, const ContactHistory& h) {
+    with_history_layout([&](auto spring, auto normal) {
+      set_pair_history_kept<decltype(spring)::value, decltype(normal)::value>(u, h);
+    });
+  }
+  /// set_pair_history(slots[k], batch.history(k)) for every k of slots.
+  void store_pair_histories(const ContactColumns& batch, std::span<const std::uint32_t> slots);
+
   template <bool Spring, bool Normal>
   ContactHistory pair_history_kept(std::size_t u) const {
     ContactHistory h;
@@ -77,12 +95,23 @@ class NeighbourList {
     return h;
   }
   template <bool Spring, bool Normal>
+  void set_pair_history_kept(std::size_t u, const ContactHistory& h) {
+    double* v = pair_history_values_.data() + u * record_values(Spring, Normal);
+    if constexpr (Spring) {
+      v[0] = h.tangential_displacement_m.x();
+      v[1] = h.tangential_displacement_m.y();
+      v[2] = h.tangential_displacement_m.z();
+    }
+    if constexpr (Normal) {
+      v[Spring ? 3 : 0] = h.normal_force_N;
+      v[Spring ? 4 : 1] = h.overlap_m;
+    }
+  }
+  template <bool Spring, bool Normal>
   void prefetch_pair_history_kept(std::size_t u) const {
     if constexpr (Spring || Normal)
       __builtin_prefetch(pair_history_values_.data() + u * record_values(Spring, Normal), 1);
   }
-  /// set_pair_history(slots[k], batch.history(k)) for every k of slots.
-  void store_pair_histories(const ContactColumns& batch, std::span<const std::uint32_t> slots);
   /// wall_candidates()[w]: particles near wall w.
   std::vector<std::vector<WallCandidate>>& wall_candidates() { return wall_candidates_; }
   const std::vector<std::vector<WallCandidate>>& wall_candidates() const { return wall_candidates_; }
@@ -106,14 +135,11 @@ class NeighbourList {
   std::vector<std::uint8_t> pair_touching_;
   /// Values per pair: the spring's 3, the normal force and overlap's 2.
   static constexpr std::size_t record_values(bool spring, bool normal) { return (spring ? 3 : 0) + (normal ? 2 : 0); }
-  template <bool Spring, bool Normal>
-  void store_pair_histories_kept(const ContactColumns& batch, std::span<const std::uint32_t> slots);
-  // The pairs' histories, history_stride_ values per pair, next to each other (one cache line
+  // The pairs' histories, record_values(keeps_spring_, keeps_normal_) values per pair, next to each other (one cache line
   // for most touching pairs): the spring (3 values, m) if kept, then the normal force (N) and the
   // overlap (m) if kept.
   std::vector<double> pair_history_values_;
   bool keeps_spring_ = true, keeps_normal_ = true;
-  std::size_t history_stride_ = 5;
   std::vector<std::vector<WallCandidate>> wall_candidates_;
   std::vector<Vec3> position_at_build_m_;
   std::vector<ParticleId> id_at_build_;  ///< who was at each dense index at the last build
