@@ -73,6 +73,27 @@ TEST_CASE("Unknown keys, wrong types and bad values are named by their JSON path
   CHECK_THAT(error_after("neighbour.sort_every_rebuilds=2.5"),
              Contains("neighbour.sort_every_rebuilds = 2.5: expected an integer"));
   CHECK_THAT(error_after("neighbour.skin=0"), Contains("neighbour.skin = 0: must be > 0"));
+  CHECK_THAT(error_after("threads.count=-2"), Contains("threads.count = -2: must be an integer from 0"));
+  CHECK_THAT(error_after("threads.count=2000"), Contains("threads.count = 2000: must be"));
+  CHECK_THAT(error_after("threads.count=1.5"), Contains("threads.count = 1.5: expected an integer"));
+  CHECK_THAT(error_after("threads.balance_by_time=1"), Contains("threads.balance_by_time = 1: expected"));
+  CHECK_THAT(error_after("threads.split=\"fast\""), Contains("threads.split: unknown key"));
+}
+
+TEST_CASE("The thread settings reach the simulation, each optional", "[io][scene]") {
+  const io::Scene plain = io::build_scene(two_balls());
+  CHECK(plain.simulation->settings().threads == SimulationSettings{}.threads);
+  CHECK(plain.simulation->settings().balance_threads_by_time == SimulationSettings{}.balance_threads_by_time);
+  json scene = two_balls();
+  io::apply_override(scene, "threads.count=3");
+  const io::Scene three = io::build_scene(scene);
+  CHECK(three.simulation->thread_count() == 3);
+  CHECK_FALSE(three.simulation->settings().balance_threads_by_time);
+  CHECK(three.resolved["threads"]["balance_by_time"] == false);  // the default used, written back
+  io::apply_override(scene, "threads.balance_by_time=true");
+  const io::Scene timed = io::build_scene(scene);
+  CHECK(timed.simulation->settings().balance_threads_by_time);
+  CHECK(timed.simulation->thread_count() == 3);
 }
 
 TEST_CASE("The neighbour settings reach the simulation, each optional", "[io][scene]") {
