@@ -110,6 +110,8 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
   CHECK(summary["run"]["threads"] == scene.simulation->threads_used());
   CHECK(summary["run"]["threads"] >= 1);
   CHECK(summary["run"]["threads"] <= scene.simulation->thread_count());
+  CHECK(summary["run"]["force_pass_on_threads_s"] == scene.simulation->thread_waits().force_pass_s);
+  CHECK(summary["run"]["barrier_wait_s"].size() == scene.simulation->thread_waits().barrier_wait_s.size());
   CHECK(summary["scene"]["stirrer"]["rpm"] == 300);
   CHECK(summary["stirrer"]["blades"].size() == 4);
   // The blades push the falling charge: the drive supplies power, and the window mean is the

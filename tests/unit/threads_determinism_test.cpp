@@ -9,6 +9,7 @@
 // the sum of the kept contact records (with 1, 2 and 3 threads). Without contact records (each
 // thread's scratch batch reused item after item) the run is bitwise the same again. Split by the
 // threads' measured speed (balance_threads_by_time), two threads stay within round-off of one.
+// And the threads' waits at the force pass's barrier are accounted (Simulation::thread_waits).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -304,4 +305,24 @@ TEST_CASE("Threads: for_each_contact after a step without records is refused, an
   std::size_t seen = 0;
   sim->for_each_contact([&](const ContactRef&, const ContactKinematics&, const ContactResult&) { ++seen; });
   CHECK(seen == sim->contact_totals().pair_contacts + sim->contact_totals().wall_contacts);
+}
+
+TEST_CASE("Threads: the waits at the force pass's barrier are accounted per thread", "[simulation][threads]") {
+  // Per pass, each thread waits for the slowest one: its wait is the slowest thread's items and
+  // early sums less its own, so the waits are never negative, and together never longer than
+  // the pass (the slowest thread waits for nobody).
+  auto two = mill_like_scene(2, Integrator::velocity_verlet);
+  for (int s = 0; s < 50; ++s) two->step();
+  REQUIRE(two->threads_used() == 2);
+  const Simulation::ThreadWaits& w = two->thread_waits();
+  REQUIRE(w.barrier_wait_s.size() == 2);
+  CHECK(w.force_pass_s > 0.0);
+  CHECK(w.barrier_wait_s[0] >= 0.0);
+  CHECK(w.barrier_wait_s[1] >= 0.0);
+  CHECK(w.barrier_wait_s[0] + w.barrier_wait_s[1] <= w.force_pass_s);
+  // One thread runs no parallel region: nothing to wait for, nothing accounted.
+  auto one = mill_like_scene(1, Integrator::velocity_verlet);
+  for (int s = 0; s < 5; ++s) one->step();
+  CHECK(one->thread_waits().force_pass_s == 0.0);
+  CHECK(one->thread_waits().barrier_wait_s.empty());
 }

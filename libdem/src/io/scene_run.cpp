@@ -197,6 +197,8 @@ json run_scene(Scene& scene, const RunOptions& options) {
                 {"particle_steps_per_s", wall_s > 0 ? p.size() * double(sim.step_count()) / wall_s : 0.0},
                 {"neighbour_rebuilds", sim.neighbours().rebuild_count()},
                 {"threads", sim.threads_used()},
+                {"force_pass_on_threads_s", sim.thread_waits().force_pass_s},
+                {"barrier_wait_s", sim.thread_waits().barrier_wait_s},
                 {"completed", error.empty()}};
     if (!error.empty()) s["error"] = error;
     if (blades) {

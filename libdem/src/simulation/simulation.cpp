@@ -328,6 +328,15 @@ void Simulation::plan_work() {
   wall_item_split_[shares] = items_.size();
 }
 
+void Simulation::account_waits(double pass_s) {
+  double slowest_s = 0.0;
+  for (const ThreadState& s : thread_state_) slowest_s = std::max(slowest_s, s.share_s);
+  ThreadWaits& w = thread_waits_;
+  w.force_pass_s += pass_s;
+  if (w.barrier_wait_s.size() < thread_state_.size()) w.barrier_wait_s.resize(thread_state_.size(), 0.0);
+  for (std::size_t t = 0; t < thread_state_.size(); ++t) w.barrier_wait_s[t] += slowest_s - thread_state_[t].share_s;
+}
+
 void Simulation::update_share_speeds() {
   // Share s ran on thread s (one share per thread). Averaged over about the last five steps:
   // one step's times move with the machine's interrupts.
@@ -465,6 +474,7 @@ void Simulation::compute_forces(ThenMove then) {
   thread_state_.resize(threads);
   for (ThreadState& s : thread_state_) {
     s.moved_too_far = false;
+    s.share_s = 0.0;
     s.scratch.resize(records_kept_ ? 0 : interactions);
     for (std::size_t g = 0; g < s.scratch.size(); ++g) {
       prepare(s.scratch[g], g);
@@ -508,7 +518,7 @@ void Simulation::compute_forces(ThenMove then) {
     for (int s = t; s < shares; s += team) own_failed = own_failed || share_failed(shares_[s]);
     if (!own_failed)
       for (int r = t; r < shares; r += team) sum_forces(then, early_run_[r].first, early_run_[r].last, state);
-    if (timed) state.share_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - items_start).count();
+    state.share_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - items_start).count();
 #pragma omp barrier
 #pragma omp single
     for (const ForceShare& s : shares_) failed = failed || share_failed(s);
@@ -520,8 +530,10 @@ void Simulation::compute_forces(ThenMove then) {
   if (threads == 1) {
     pass(0, 1);
   } else {
+    const auto pass_start = std::chrono::steady_clock::now();
 #pragma omp parallel num_threads(threads)
     pass(thread_index(), team_size());
+    account_waits(std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count());
   }
   if (timed) update_share_speeds();
   if (failed)  // the buffers must be zero for the next step
@@ -869,7 +881,8 @@ std::size_t Simulation::memory_bytes() const {
                       heap_bytes(shares_) + heap_bytes(prescribed_) + heap_bytes(item_totals_) +
                       heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
                       heap_bytes(item_first_particle_) + heap_bytes(item_early_particles_) + heap_bytes(share_speed_) +
-                      heap_bytes(early_run_) + heap_bytes(plan_runs_) + heap_bytes(late_zones_) + heap_bytes(late_claims_);
+                      heap_bytes(early_run_) + heap_bytes(plan_runs_) + heap_bytes(late_zones_) + heap_bytes(late_claims_) +
+                      heap_bytes(thread_waits_.barrier_wait_s);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_) bytes += g.memory_bytes();
   for (const ThreadState& s : thread_state_) {

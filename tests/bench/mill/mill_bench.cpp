@@ -173,14 +173,16 @@ int run(const Options& o) {
       "\"balance_by_time\": {}, \"wall_s\": {:.6g}, "
       "\"ns_per_particle_step\": {:.5g}, \"particle_steps_per_s\": {:.5g}, \"neighbour_rebuilds\": {}, "
       "\"pair_candidates\": {}, \"pair_contacts\": {}, \"wall_contacts\": {}, \"library_bytes_per_ball\": {:.1f}, "
-      "\"store_bytes_per_ball\": {:.1f}, \"neighbour_list_bytes_per_ball\": {:.1f}, \"peak_rss_bytes_per_ball\": {:.1f}",
+      "\"store_bytes_per_ball\": {:.1f}, \"neighbour_list_bytes_per_ball\": {:.1f}, \"peak_rss_bytes_per_ball\": {:.1f}, "
+      "\"force_pass_on_threads_s\": {:.6g}, \"barrier_wait_s\": [{:.4g}]",
       n, sim.step_count(), sim.thread_count(), o.driver_dir.empty() ? "false" : "true",
       sim.settings().keep_contact_records ? "true" : "false", sim.settings().balance_threads_by_time ? "true" : "false",
       wall_s,
       1e9 * wall_s / (double(n) * double(sim.step_count())), double(n) * double(sim.step_count()) / wall_s,
       sim.neighbours().rebuild_count(), sim.neighbours().pairs().size(), c.pair_contacts, c.wall_contacts,
       double(sim.memory_bytes()) / double(n), double(sim.particles().memory_bytes()) / double(n),
-      double(sim.neighbours().memory_bytes()) / double(n), 1024.0 * double(peak_kB) / double(n));
+      double(sim.neighbours().memory_bytes()) / double(n), 1024.0 * double(peak_kB) / double(n),
+      sim.thread_waits().force_pass_s, fmt::join(sim.thread_waits().barrier_wait_s, ", "));
   if (o.split_at > 0 && o.split_at < steps && o.driver_dir.empty()) {
     const double first_s = std::chrono::duration<double>(split_time - start).count();
     const double second_s = wall_s - first_s;

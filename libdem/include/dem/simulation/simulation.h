@@ -140,6 +140,17 @@ class Simulation {
   /// Heap bytes held by the simulation's particles, neighbour list and contact batches.
   std::size_t memory_bytes() const;
 
+  /// How the force passes run on several threads spent their time, summed since construction.
+  struct ThreadWaits {
+    double force_pass_s = 0.0;  ///< wall time of those passes
+    /// By thread: how long it waited at the pass's barrier for the slowest thread (the time it
+    /// took for its items and early sums less the slowest thread's). A large share of
+    /// force_pass_s says the cores run at different speeds, or the split's estimate is off;
+    /// SimulationSettings::balance_threads_by_time follows the threads' measured speed instead.
+    std::vector<double> barrier_wait_s;
+  };
+  const ThreadWaits& thread_waits() const { return thread_waits_; }
+
  private:
   /// The touching contacts of one work item (a chunk of candidates) and one interaction; in
   /// groups_ by item, then interaction, whatever the number of threads. On cache lines of its
@@ -187,7 +198,7 @@ class Simulation {
   /// cache lines of its own, as Group: the threads' states lie next to each other.
   struct alignas(64) ThreadState {
     bool moved_too_far = false;
-    double share_s = 0.0;  ///< seconds of the last pass's items and early runs (with balance_threads_by_time)
+    double share_s = 0.0;  ///< seconds of the last pass's items and early runs
     std::vector<std::uint32_t> touching_candidates;  ///< scratch of gather_pair_contacts
     std::vector<std::uint32_t> wall_indices;
     std::vector<WallPoint> wall_points;
@@ -216,6 +227,8 @@ class Simulation {
   void plan_work();
   /// The lowest and highest particle index of each pair item, kept until the next rebuild.
   void refresh_pair_item_reach();
+  /// Adds a pass on several threads, of pass_s seconds, to thread_waits_.
+  void account_waits(double pass_s);
   /// With balance_threads_by_time: the threads' speeds in the last pass, into share_speed_.
   void update_share_speeds();
   /// Sizes each share's buffer to the particles its items reach.
@@ -303,6 +316,7 @@ class Simulation {
   bool has_gravity_ = false;
   bool has_torque_ = true;
   bool rebuild_due_ = false;
+  ThreadWaits thread_waits_;
 };
 
 }  // namespace dem
