@@ -34,6 +34,7 @@ int run_command(const Arguments& args) {
   if (summary.contains("energy"))
     line += fmt::format("; energy closure {:.2e}", summary["energy"]["relative_closure_error"].get<double>());
   std::fprintf(stderr, "%s\n", line.c_str());
+  for (const auto& warning : summary["warnings"]) std::fprintf(stderr, "dem: warning: %s\n", warning.get<std::string>().c_str());
   return 0;
 }
 

@@ -183,3 +183,15 @@ TEST_CASE("dem run: a ball outside the domain stops the run with its id and keep
   CHECK_THAT(summary["error"].get<std::string>(), Catch::Matchers::Contains("particle id 7"));
   CHECK(read_state_csv(dir / "final_state.csv").size() == 3);
 }
+
+TEST_CASE("dem run: a thread that waited a fifth of the force passes is warned about", "[io][run]") {
+  using Catch::Matchers::Contains;
+  const Simulation::ThreadWaits uneven{10.0, {0.1, 3.0}};
+  const auto warning = io::thread_wait_warning(uneven, false);
+  REQUIRE(warning);
+  CHECK_THAT(*warning, Contains("thread 1 waited 30% of the force passes (3 of 10 s)"));
+  CHECK_THAT(*warning, Contains("threads.balance_by_time = true"));
+  CHECK_FALSE(io::thread_wait_warning(Simulation::ThreadWaits{10.0, {0.1, 1.9}}, false));  // 19%
+  CHECK_FALSE(io::thread_wait_warning(uneven, true));  // already split by measured speed
+  CHECK_FALSE(io::thread_wait_warning(Simulation::ThreadWaits{}, false));  // one thread: no passes on several
+}

@@ -129,6 +129,20 @@ class CollisionWriter {
 
 }  // namespace
 
+std::optional<std::string> thread_wait_warning(const Simulation::ThreadWaits& waits, bool balance_threads_by_time) {
+  // On this project's machine, with its cores at different speeds, the split by estimate lost
+  // 12-31% of the passes so, the split by speed 4-7% (performance.md, "Twelfth session").
+  if (balance_threads_by_time || waits.barrier_wait_s.empty() || !(waits.force_pass_s > 0.0)) return {};
+  const auto longest = std::max_element(waits.barrier_wait_s.begin(), waits.barrier_wait_s.end());
+  const double share = *longest / waits.force_pass_s;
+  if (share < 0.2) return {};
+  return fmt::format(
+      "thread {} waited {:.0f}% of the force passes ({:.3g} of {:.3g} s) for the slowest thread: the cores ran at "
+      "different speeds, or the split's estimate is off; threads.balance_by_time = true splits by measured speed "
+      "(the run then repeats itself only to round-off)",
+      longest - waits.barrier_wait_s.begin(), 100.0 * share, *longest, waits.force_pass_s);
+}
+
 json run_scene(Scene& scene, const RunOptions& options) {
   Simulation& sim = *scene.simulation;
   const ParticleStore& p = sim.particles();
@@ -339,6 +353,7 @@ json run_scene(Scene& scene, const RunOptions& options) {
     collision_writer->write(collisions->take_finished());
   }
   if (statistics.samples() == 0) warnings.push_back("no contact statistics sampled: output.statistics_start is after the end");
+  if (const auto w = thread_wait_warning(sim.thread_waits(), sim.settings().balance_threads_by_time)) warnings.push_back(*w);
   return summary("");
 }
 
