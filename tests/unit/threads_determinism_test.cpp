@@ -10,6 +10,7 @@
 // thread's scratch batch reused item after item) the run is bitwise the same again. Split by the
 // threads' measured speed (balance_threads_by_time), two threads stay within round-off of one.
 // And the threads' waits at the force pass's barrier are accounted (Simulation::thread_waits).
+// The energy ledger, which sums on the threads of the step, is bitwise the same on 1 and 2.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <memory>
 #include <random>
 
+#include "dem/accounting/energy_ledger.h"
 #include "dem/contact/contact_law_spec.h"
 #include "dem/core/error.h"
 #include "support/accounting_scenes.h"
@@ -325,4 +327,39 @@ TEST_CASE("Threads: the waits at the force pass's barrier are accounted per thre
   for (int s = 0; s < 5; ++s) one->step();
   CHECK(one->thread_waits().force_pass_s == 0.0);
   CHECK(one->thread_waits().barrier_wait_s.empty());
+}
+
+TEST_CASE("Threads: the energy ledger sums the same on 1 and 2 threads, bitwise", "[simulation][threads][energy]") {
+  // Its sums run on the step's threads, in blocks of particles and groups of contacts fixed by
+  // the store and the work items, then in order: no tolerance is needed.
+  // The kinetic energy it books, against the simulation's own sum in one loop (another order).
+  auto ledger_of = [](int threads) {
+    auto sim = mill_like_scene(threads, Integrator::velocity_verlet);
+    EnergyLedger ledger;
+    double first_J = 0.0;
+    for (int s = 0; s < 150; ++s) {
+      sim->step();
+      ledger.observe(*sim);
+      if (s == 0) first_J = sim->kinetic_energy_J();  // Verlet's first sample: after the first step
+    }
+    REQUIRE(sim->threads_used() == threads);
+    const EnergyBalance b = ledger.total();
+    const double change_J = sim->kinetic_energy_J() - first_J;
+    CHECK(std::abs(b.translational_kinetic_change_J + b.rotational_kinetic_change_J - change_J) <=
+          1e-12 * sim->kinetic_energy_J());
+    return b;
+  };
+  const EnergyBalance one = ledger_of(1), two = ledger_of(2);
+  REQUIRE(one.stirrer_work_J != 0.0);
+  REQUIRE(one.normal_damping_J > 0.0);
+  REQUIRE(one.friction_J > 0.0);
+  CHECK(two.stirrer_work_J == one.stirrer_work_J);
+  CHECK(two.gravity_work_J == one.gravity_work_J);
+  CHECK(two.contact_work_J == one.contact_work_J);
+  CHECK(two.translational_kinetic_change_J == one.translational_kinetic_change_J);
+  CHECK(two.rotational_kinetic_change_J == one.rotational_kinetic_change_J);
+  CHECK(two.elastic_change_J == one.elastic_change_J);
+  CHECK(two.normal_damping_J == one.normal_damping_J);
+  CHECK(two.tangential_damping_J == one.tangential_damping_J);
+  CHECK(two.friction_J == one.friction_J);
 }

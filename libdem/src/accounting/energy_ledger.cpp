@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <string>
 
 #include "dem/core/error.h"
@@ -26,6 +27,23 @@ double EnergyBalance::reference_energy_J() const {
 
 namespace {
 double relative(double error_J, double reference_J) { return error_J == 0.0 ? 0.0 : std::abs(error_J) / reference_J; }
+
+// The sample's sums run on the threads of the last force pass, in parts fixed by the store and
+// the contact groups, not by the threads: blocks of this many particles, each summed in index
+// order, and the contact groups, then the parts' sums in order. So the ledger is the same on any
+// number of threads, and each thread reads about the particles and contacts its core holds.
+constexpr std::size_t particles_per_block = 1024;
+
+/// Calls part(k) for k in [0, parts), on `threads` threads when there are several.
+template <class Part>
+void for_each_part(std::size_t parts, int threads, Part&& part) {
+  if (threads > 1 && parts > 1) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(parts); ++k) part(static_cast<std::size_t>(k));
+  } else {
+    for (std::size_t k = 0; k < parts; ++k) part(k);
+  }
+}
 }  // namespace
 
 double EnergyBalance::relative_closure_error() const { return relative(closure_error_J(), reference_energy_J()); }
@@ -57,18 +75,28 @@ double EnergyBalance::relative_contact_balance_error() const {
 std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& sim) {
   const ParticleStore& p = sim.particles();
   const Vec3& g = sim.settings().gravity_m_per_s2;
+  const int threads = sim.threads_used();
+  particle_sums_.assign((p.size() + particles_per_block - 1) / particles_per_block, ParticleSums{});
+  for_each_part(particle_sums_.size(), threads, [&](std::size_t b) {
+    ParticleSums& s = particle_sums_[b];
+    for (std::size_t k = b * particles_per_block, end = std::min(p.size(), k + particles_per_block); k < end; ++k) {
+      if (p.motion[k] == Motion::prescribed) continue;
+      s.translational_J += 0.5 * p.mass_kg[k] * p.velocity_m_per_s[k].squaredNorm();
+      s.rotational_J += 0.5 * p.moment_of_inertia_kg_m2[k] * p.angular_velocity_rad_per_s[k].squaredNorm();
+      s.gravity_W += p.mass_kg[k] * g.dot(p.velocity_m_per_s[k]);
+    }
+  });
   double translational = 0.0, rotational = 0.0, gravity_power = 0.0;
+  for (const ParticleSums& s : particle_sums_) {
+    translational += s.translational_J;
+    rotational += s.rotational_J;
+    gravity_power += s.gravity_W;
+  }
   current_prescribed_.clear();
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (p.motion[k] == Motion::prescribed) {
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (p.motion[k] == Motion::prescribed)
       current_prescribed_.push_back(
           {p.id[k], static_cast<std::uint32_t>(k), p.velocity_m_per_s[k], p.angular_velocity_rad_per_s[k]});
-      continue;
-    }
-    translational += 0.5 * p.mass_kg[k] * p.velocity_m_per_s[k].squaredNorm();
-    rotational += 0.5 * p.moment_of_inertia_kg_m2[k] * p.angular_velocity_rad_per_s[k].squaredNorm();
-    gravity_power += p.mass_kg[k] * g.dot(p.velocity_m_per_s[k]);
-  }
 
   // Power the media receive from the stirrer: minus that of the contact loads on its balls.
   auto stirrer_power = [&p](const std::vector<PrescribedVelocity>& velocities) {
@@ -93,26 +121,36 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   // on the law's velocity: the dissipation the scheme applies, to the order of the contact work.
   // (Reference mill, 10 ms, closure error in % of the stirrer work: with the law's velocities
   // 7.3 velocity Verlet, 12.8 forward Euler; so 1.1 and 6.2; whole runs in docs/stirred-mill.md.)
-  double contact_power = 0.0, normal_damping_power = 0.0, tangential_damping_power = 0.0, friction_power = 0.0;
-  sim.for_each_contact([&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& r) {
-    Vec3 dv_i = Vec3::Zero(), dw_i = Vec3::Zero(), dv_j = Vec3::Zero(), dw_j = Vec3::Zero();
-    half_kick(ref.i, dv_i, dw_i);
-    if (ref.wall == ContactRef::no_wall) half_kick(ref.j, dv_j, dw_j);
-    const Vec3 v_rel = kin.tangential_velocity_m_per_s - kin.overlap_rate_m_per_s * kin.normal + dv_i - dv_j -
-                       (ref.lever_i_m * dw_i + ref.lever_j_m * dw_j).cross(kin.normal);
-    const Vec3 w_rel = kin.relative_angular_velocity_rad_per_s + dw_i - dw_j;
-    contact_power +=
-        (r.normal_force_N * kin.normal + r.tangential_force_N).dot(v_rel) + r.extra_torque_on_i_N_m.dot(w_rel);
-    const double rate = kin.overlap_rate_m_per_s;
-    if (rate != 0.0) normal_damping_power += r.normal_damping_power_W * (-v_rel.dot(kin.normal) / rate);
-    const Vec3& v_t = kin.tangential_velocity_m_per_s;
-    const double v_t2 = v_t.squaredNorm();
-    if (v_t2 > 0.0) {
-      const double scale = (v_rel - v_rel.dot(kin.normal) * kin.normal).dot(v_t) / v_t2;
-      tangential_damping_power += r.tangential_damping_power_W * scale;
-      friction_power += r.friction_power_W * scale;
-    }
+  contact_sums_.assign(sim.contact_group_count(), ContactSums{});
+  for_each_part(contact_sums_.size(), threads, [&](std::size_t group) {
+    ContactSums& s = contact_sums_[group];
+    sim.for_each_contact_in_group(group, [&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& r) {
+      Vec3 dv_i = Vec3::Zero(), dw_i = Vec3::Zero(), dv_j = Vec3::Zero(), dw_j = Vec3::Zero();
+      half_kick(ref.i, dv_i, dw_i);
+      if (ref.wall == ContactRef::no_wall) half_kick(ref.j, dv_j, dw_j);
+      const Vec3 v_rel = kin.tangential_velocity_m_per_s - kin.overlap_rate_m_per_s * kin.normal + dv_i - dv_j -
+                         (ref.lever_i_m * dw_i + ref.lever_j_m * dw_j).cross(kin.normal);
+      const Vec3 w_rel = kin.relative_angular_velocity_rad_per_s + dw_i - dw_j;
+      s.contact_W +=
+          (r.normal_force_N * kin.normal + r.tangential_force_N).dot(v_rel) + r.extra_torque_on_i_N_m.dot(w_rel);
+      const double rate = kin.overlap_rate_m_per_s;
+      if (rate != 0.0) s.normal_damping_W += r.normal_damping_power_W * (-v_rel.dot(kin.normal) / rate);
+      const Vec3& v_t = kin.tangential_velocity_m_per_s;
+      const double v_t2 = v_t.squaredNorm();
+      if (v_t2 > 0.0) {
+        const double scale = (v_rel - v_rel.dot(kin.normal) * kin.normal).dot(v_t) / v_t2;
+        s.tangential_damping_W += r.tangential_damping_power_W * scale;
+        s.friction_W += r.friction_power_W * scale;
+      }
+    });
   });
+  double contact_power = 0.0, normal_damping_power = 0.0, tangential_damping_power = 0.0, friction_power = 0.0;
+  for (const ContactSums& s : contact_sums_) {
+    contact_power += s.contact_W;
+    normal_damping_power += s.normal_damping_W;
+    tangential_damping_power += s.tangential_damping_W;
+    friction_power += s.friction_W;
+  }
 
   const ContactTotals& c = sim.contact_totals();
   Sample s;

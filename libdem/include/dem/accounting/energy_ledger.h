@@ -92,6 +92,14 @@ class EnergyLedger {
     double peak_J = 0.0;
   };
 
+  /// A sample's sums over one block of particles, and over one group of contacts (take_sample).
+  struct ParticleSums {
+    double translational_J = 0.0, rotational_J = 0.0, gravity_W = 0.0;
+  };
+  struct ContactSums {
+    double contact_W = 0.0, normal_damping_W = 0.0, tangential_damping_W = 0.0, friction_W = 0.0;
+  };
+
   std::optional<Sample> take_sample(const Simulation& sim);
   EnergyBalance balance_since(const Mark& start, double peak_J) const;
 
@@ -101,6 +109,8 @@ class EnergyLedger {
   bool have_previous_state_ = false;
   double previous_translational_J_ = 0.0, previous_rotational_J_ = 0.0, previous_gravity_W_ = 0.0;
   std::vector<PrescribedVelocity> previous_prescribed_, current_prescribed_;
+  std::vector<ParticleSums> particle_sums_;  ///< scratch of take_sample, by block
+  std::vector<ContactSums> contact_sums_;    ///< scratch of take_sample, by contact group
 
   std::optional<Mark> first_, interval_;
   Mark now_;

@@ -125,11 +125,20 @@ class Simulation {
   /// kept no contact records (SimulationSettings::keep_contact_records).
   template <class F>
   void for_each_contact(F&& f) const {
+    for (std::size_t g = 0; g < contact_group_count(); ++g) for_each_contact_in_group(g, f);
+  }
+  /// The same records in groups (work item by work item, then interaction; the same groups on
+  /// any number of threads): for loops that share the groups out between threads and add each
+  /// group's sums in group order, so that their result does not depend on the threads.
+  std::size_t contact_group_count() const {
     require_contact_records();
-    for (const Group& g : groups_) {
-      const ContactColumns columns = g.batch.columns();
-      for (std::size_t k = 0; k < g.refs.size(); ++k) f(g.refs[k], columns.kinematics(k), columns.result(k));
-    }
+    return groups_.size();
+  }
+  template <class F>
+  void for_each_contact_in_group(std::size_t group, F&& f) const {
+    const Group& g = groups_[group];
+    const ContactColumns columns = g.batch.columns();
+    for (std::size_t k = 0; k < g.refs.size(); ++k) f(g.refs[k], columns.kinematics(k), columns.result(k));
   }
 
   /// Kinetic energy (translation + rotation) of the integrated particles.
