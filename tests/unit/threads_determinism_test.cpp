@@ -10,7 +10,8 @@
 // thread's scratch batch reused item after item) the run is bitwise the same again. Split by the
 // threads' measured speed (balance_threads_by_time), two threads stay within round-off of one.
 // And the threads' waits at the force pass's barrier are accounted (Simulation::thread_waits).
-// The energy ledger, which sums on the threads of the step, is bitwise the same on 1 and 2.
+// The energy ledger and the time-step error estimate, which read the contacts on the threads of
+// the step, are bitwise the same on 1 and 2.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <random>
 
 #include "dem/accounting/energy_ledger.h"
+#include "dem/accounting/timestep_error_estimate.h"
 #include "dem/contact/contact_law_spec.h"
 #include "dem/core/error.h"
 #include "support/accounting_scenes.h"
@@ -329,17 +331,25 @@ TEST_CASE("Threads: the waits at the force pass's barrier are accounted per thre
   CHECK(one->thread_waits().barrier_wait_s.empty());
 }
 
-TEST_CASE("Threads: the energy ledger sums the same on 1 and 2 threads, bitwise", "[simulation][threads][energy]") {
-  // Its sums run on the step's threads, in blocks of particles and groups of contacts fixed by
-  // the store and the work items, then in order: no tolerance is needed.
-  // The kinetic energy it books, against the simulation's own sum in one loop (another order).
-  auto ledger_of = [](int threads) {
+TEST_CASE("Threads: the energy ledger and the time-step error estimate are the same on 1 and 2 threads, bitwise",
+          "[simulation][threads][energy]") {
+  // Their sums and searches run on the step's threads, in blocks of particles and groups of
+  // contacts fixed by the store and the work items, then in order: no tolerance is needed.
+  // The kinetic energy the ledger books is checked against the simulation's own sum in one loop
+  // (another order).
+  struct Observed {
+    EnergyBalance balance;
+    FastestImpact fastest;
+  };
+  auto observe = [](int threads) {
     auto sim = mill_like_scene(threads, Integrator::velocity_verlet);
     EnergyLedger ledger;
+    TimestepErrorEstimate timestep_error;
     double first_J = 0.0;
     for (int s = 0; s < 150; ++s) {
       sim->step();
       ledger.observe(*sim);
+      timestep_error.observe(*sim);
       if (s == 0) first_J = sim->kinetic_energy_J();  // Verlet's first sample: after the first step
     }
     REQUIRE(sim->threads_used() == threads);
@@ -347,9 +357,21 @@ TEST_CASE("Threads: the energy ledger sums the same on 1 and 2 threads, bitwise"
     const double change_J = sim->kinetic_energy_J() - first_J;
     CHECK(std::abs(b.translational_kinetic_change_J + b.rotational_kinetic_change_J - change_J) <=
           1e-12 * sim->kinetic_energy_J());
-    return b;
+    const std::optional<FastestImpact> fastest = timestep_error.fastest(*sim);
+    REQUIRE(fastest);
+    return Observed{b, *fastest};
   };
-  const EnergyBalance one = ledger_of(1), two = ledger_of(2);
+  const Observed one_run = observe(1), two_run = observe(2);
+  const FastestImpact &f1 = one_run.fastest, &f2 = two_run.fastest;
+  CHECK(f1.approach_speed_m_per_s > 0.0);
+  CHECK(f2.interaction == f1.interaction);
+  CHECK(f2.kind == f1.kind);
+  CHECK(f2.time_s == f1.time_s);
+  CHECK(f2.approach_speed_m_per_s == f1.approach_speed_m_per_s);
+  CHECK(f2.effective_mass_kg == f1.effective_mass_kg);
+  CHECK(f2.effective_radius_m == f1.effective_radius_m);
+  CHECK(f2.contact_time_s == f1.contact_time_s);
+  const EnergyBalance &one = one_run.balance, &two = two_run.balance;
   REQUIRE(one.stirrer_work_J != 0.0);
   REQUIRE(one.normal_damping_J > 0.0);
   REQUIRE(one.friction_J > 0.0);

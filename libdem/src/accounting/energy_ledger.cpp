@@ -6,6 +6,7 @@
 #include <string>
 
 #include "dem/core/error.h"
+#include "dem/core/parts_on_threads.h"
 
 namespace dem {
 
@@ -30,20 +31,9 @@ double relative(double error_J, double reference_J) { return error_J == 0.0 ? 0.
 
 // The sample's sums run on the threads of the last force pass, in parts fixed by the store and
 // the contact groups, not by the threads: blocks of this many particles, each summed in index
-// order, and the contact groups, then the parts' sums in order. So the ledger is the same on any
-// number of threads, and each thread reads about the particles and contacts its core holds.
+// order, and the contact groups, then the parts' sums in order (for_each_part_on_threads). So
+// the ledger is the same on any number of threads.
 constexpr std::size_t particles_per_block = 1024;
-
-/// Calls part(k) for k in [0, parts), on `threads` threads when there are several.
-template <class Part>
-void for_each_part(std::size_t parts, int threads, Part&& part) {
-  if (threads > 1 && parts > 1) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(parts); ++k) part(static_cast<std::size_t>(k));
-  } else {
-    for (std::size_t k = 0; k < parts; ++k) part(k);
-  }
-}
 }  // namespace
 
 double EnergyBalance::relative_closure_error() const { return relative(closure_error_J(), reference_energy_J()); }
@@ -77,7 +67,7 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   const Vec3& g = sim.settings().gravity_m_per_s2;
   const int threads = sim.threads_used();
   particle_sums_.assign((p.size() + particles_per_block - 1) / particles_per_block, ParticleSums{});
-  for_each_part(particle_sums_.size(), threads, [&](std::size_t b) {
+  for_each_part_on_threads(particle_sums_.size(), threads, [&](std::size_t b) {
     ParticleSums& s = particle_sums_[b];
     for (std::size_t k = b * particles_per_block, end = std::min(p.size(), k + particles_per_block); k < end; ++k) {
       if (p.motion[k] == Motion::prescribed) continue;
@@ -122,7 +112,7 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   // (Reference mill, 10 ms, closure error in % of the stirrer work: with the law's velocities
   // 7.3 velocity Verlet, 12.8 forward Euler; so 1.1 and 6.2; whole runs in docs/stirred-mill.md.)
   contact_sums_.assign(sim.contact_group_count(), ContactSums{});
-  for_each_part(contact_sums_.size(), threads, [&](std::size_t group) {
+  for_each_part_on_threads(contact_sums_.size(), threads, [&](std::size_t group) {
     ContactSums& s = contact_sums_[group];
     sim.for_each_contact_in_group(group, [&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& r) {
       Vec3 dv_i = Vec3::Zero(), dw_i = Vec3::Zero(), dv_j = Vec3::Zero(), dw_j = Vec3::Zero();

@@ -6,6 +6,7 @@
 #include "dem/contact/contact_law_registry.h"
 #include "dem/contact/hertz_impact.h"
 #include "dem/core/error.h"
+#include "dem/core/parts_on_threads.h"
 
 namespace dem {
 
@@ -53,26 +54,41 @@ double TimestepErrorReport::restitution_error() const {
 
 void TimestepErrorEstimate::observe(const Simulation& sim) {
   const InteractionTable& table = sim.interactions();
-  if (candidates_.size() != table.size()) candidates_.resize(table.size());
+  const std::size_t interactions = table.size();
+  if (candidates_.size() != interactions) candidates_.resize(interactions);
   const ParticleStore& p = sim.particles();
-  sim.for_each_contact([&](const ContactRef& ref, const ContactKinematics& k, const ContactResult&) {
-    const double v = k.overlap_rate_m_per_s;
-    if (!(v > 0.0)) return;
-    const int partner = ref.wall == ContactRef::no_wall ? p.material[ref.j] : sim.walls()[ref.wall]->material();
-    const int interaction = table.index(p.material[ref.i], partner);
-    const double m = k.effective_mass_kg;
-    const double key = table.spec(interaction).normal.model == NormalModel::linear ? m : m * m / (k.effective_radius_m * v);
-    std::optional<Candidate>& c = candidates_[interaction];
-    if (c && c->key <= key) return;
-    FastestImpact f;
-    f.interaction = interaction;
-    f.kind = contact_kind(p, ref);
-    f.time_s = sim.force_time_s();
-    f.approach_speed_m_per_s = v;
-    f.effective_mass_kg = m;
-    f.effective_radius_m = k.effective_radius_m;
-    c = Candidate{key, f};
+  // Each contact group's best candidate per interaction on the step's threads, then the groups'
+  // in group order: a candidate replaces only a larger key, so the first smallest in contact
+  // order wins, as in one loop, on any number of threads.
+  const std::size_t groups = sim.contact_group_count();
+  group_candidates_.assign(groups * interactions, std::nullopt);
+  for_each_part_on_threads(groups, sim.threads_used(), [&](std::size_t g) {
+    std::optional<Candidate>* best = group_candidates_.data() + g * interactions;
+    sim.for_each_contact_in_group(g, [&](const ContactRef& ref, const ContactKinematics& k, const ContactResult&) {
+      const double v = k.overlap_rate_m_per_s;
+      if (!(v > 0.0)) return;
+      const int partner = ref.wall == ContactRef::no_wall ? p.material[ref.j] : sim.walls()[ref.wall]->material();
+      const int interaction = table.index(p.material[ref.i], partner);
+      const double m = k.effective_mass_kg;
+      const double key =
+          table.spec(interaction).normal.model == NormalModel::linear ? m : m * m / (k.effective_radius_m * v);
+      std::optional<Candidate>& c = best[interaction];
+      if (c && c->key <= key) return;
+      FastestImpact f;
+      f.interaction = interaction;
+      f.kind = contact_kind(p, ref);
+      f.time_s = sim.force_time_s();
+      f.approach_speed_m_per_s = v;
+      f.effective_mass_kg = m;
+      f.effective_radius_m = k.effective_radius_m;
+      c = Candidate{key, f};
+    });
   });
+  for (std::size_t g = 0; g < groups; ++g)
+    for (std::size_t i = 0; i < interactions; ++i) {
+      const std::optional<Candidate>& c = group_candidates_[g * interactions + i];
+      if (c && (!candidates_[i] || c->key < candidates_[i]->key)) candidates_[i] = c;
+    }
 }
 
 std::optional<FastestImpact> TimestepErrorEstimate::fastest(const Simulation& sim) const {

@@ -63,7 +63,8 @@ class TimestepErrorEstimate {
     double key = 0.0;
     FastestImpact impact;
   };
-  std::vector<std::optional<Candidate>> candidates_;
+  std::vector<std::optional<Candidate>> candidates_;        ///< by interaction, over the run
+  std::vector<std::optional<Candidate>> group_candidates_;  ///< scratch of observe: by contact group, then interaction
 };
 
 }  // namespace dem
