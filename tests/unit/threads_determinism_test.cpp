@@ -366,22 +366,17 @@ TEST_CASE("Threads: the energy ledger and the time-step error estimate are the s
   CHECK(f1.approach_speed_m_per_s > 0.0);
   CHECK(f2.interaction == f1.interaction);
   CHECK(f2.kind == f1.kind);
-  CHECK(f2.time_s == f1.time_s);
-  CHECK(f2.approach_speed_m_per_s == f1.approach_speed_m_per_s);
-  CHECK(f2.effective_mass_kg == f1.effective_mass_kg);
-  CHECK(f2.effective_radius_m == f1.effective_radius_m);
-  CHECK(f2.contact_time_s == f1.contact_time_s);
+  using F = FastestImpact;
+  for (double F::*field : {&F::time_s, &F::approach_speed_m_per_s, &F::effective_mass_kg, &F::effective_radius_m,
+                           &F::contact_time_s})
+    CHECK(f2.*field == f1.*field);
   const EnergyBalance &one = one_run.balance, &two = two_run.balance;
   REQUIRE(one.stirrer_work_J != 0.0);
   REQUIRE(one.normal_damping_J > 0.0);
   REQUIRE(one.friction_J > 0.0);
-  CHECK(two.stirrer_work_J == one.stirrer_work_J);
-  CHECK(two.gravity_work_J == one.gravity_work_J);
-  CHECK(two.contact_work_J == one.contact_work_J);
-  CHECK(two.translational_kinetic_change_J == one.translational_kinetic_change_J);
-  CHECK(two.rotational_kinetic_change_J == one.rotational_kinetic_change_J);
-  CHECK(two.elastic_change_J == one.elastic_change_J);
-  CHECK(two.normal_damping_J == one.normal_damping_J);
-  CHECK(two.tangential_damping_J == one.tangential_damping_J);
-  CHECK(two.friction_J == one.friction_J);
+  using B = EnergyBalance;
+  for (double B::*field : {&B::stirrer_work_J, &B::gravity_work_J, &B::contact_work_J, &B::translational_kinetic_change_J,
+                           &B::rotational_kinetic_change_J, &B::elastic_change_J, &B::normal_damping_J,
+                           &B::tangential_damping_J, &B::friction_J})
+    CHECK(two.*field == one.*field);
 }
