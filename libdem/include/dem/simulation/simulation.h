@@ -129,7 +129,8 @@ class Simulation {
   }
   /// The same records in groups (work item by work item, then interaction; the same groups on
   /// any number of threads): for loops that share the groups out between threads and add each
-  /// group's sums in group order, so that their result does not depend on the threads.
+  /// group's sums in group order, so that their result does not depend on the threads. Groups
+  /// 0 .. contact_group_count() - 1; the count throws as for_each_contact does without records.
   std::size_t contact_group_count() const {
     require_contact_records();
     return groups_.size();
