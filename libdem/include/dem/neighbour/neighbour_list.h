@@ -135,9 +135,9 @@ class NeighbourList {
   std::vector<std::uint8_t> pair_touching_;
   /// Values per pair: the spring's 3, the normal force and overlap's 2.
   static constexpr std::size_t record_values(bool spring, bool normal) { return (spring ? 3 : 0) + (normal ? 2 : 0); }
-  // The pairs' histories, record_values(keeps_spring_, keeps_normal_) values per pair, next to each other (one cache line
-  // for most touching pairs): the spring (3 values, m) if kept, then the normal force (N) and the
-  // overlap (m) if kept.
+  // The pairs' histories, record_values(keeps_spring_, keeps_normal_) values per pair, next to
+  // each other (one cache line for most touching pairs): the spring (3 values, m) if kept, then
+  // the normal force (N) and the overlap (m) if kept.
   std::vector<double> pair_history_values_;
   bool keeps_spring_ = true, keeps_normal_ = true;
   std::vector<std::vector<WallCandidate>> wall_candidates_;
