@@ -26,7 +26,7 @@ and the geometric mean of its two ratios cancels the cores' difference. (They sh
 bandwidth while they run.)
 
 --balance-by-time adds libdem on 2 cores with the force pass split by the threads' measured speed
-(dem_mill_bench --balance-by-time; no longer bitwise the same as one thread), beside the default.
+(dem_mill_bench --balance-by-time; the same trajectory, bitwise), beside the default.
 
 --in-run R also measures libdem's 2-thread speed-up within single runs, R runs per law (and per
 split with --balance-by-time): dem_mill_bench --speedup-blocks 100 over 3,000 steps, blocks of 100

@@ -112,6 +112,12 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
   CHECK(summary["run"]["threads"] <= scene.simulation->thread_count());
   CHECK(summary["run"]["force_pass_on_threads_s"] == scene.simulation->thread_waits().force_pass_s);
   CHECK(summary["run"]["barrier_wait_s"].size() == scene.simulation->thread_waits().barrier_wait_s.size());
+  // The reference case's loads fit their grids from the first pass on (exact force sums), at a
+  // unit far below any force of the run (the weight of a ball is 5.5e-4 N).
+  CHECK(summary["run"]["steps_with_inexact_force_sums"] == 0);
+  CHECK(summary["run"]["force_sum_unit_N"] == scene.simulation->force_sum_grid().unit());
+  CHECK(summary["run"]["force_sum_unit_N"] > 0.0);
+  CHECK(summary["run"]["force_sum_unit_N"] < 1e-9);
   CHECK(summary["scene"]["stirrer"]["rpm"] == 300);
   CHECK(summary["stirrer"]["blades"].size() == 4);
   // The blades push the falling charge: the drive supplies power, and the window mean is the

@@ -96,8 +96,10 @@ TEST_CASE("Stirrer: axis torque is the sum of contact point x force over the bla
     ledger.observe(*sim);
     const ParticleStore& p = sim->particles();
     double moment = 0.0;
+    int blade_contacts = 0;
     sim->for_each_contact([&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& res) {
       if (contact_kind(p, ref) != ContactKind::ball_blade) return;
+      ++blade_contacts;
       const bool blade_is_i = p.motion[ref.i] == Motion::prescribed;
       const Vec3 force_on_i = res.normal_force_N * kin.normal + res.tangential_force_N;
       // The contact point, x_i - lever_i n = x_j + lever_j n.
@@ -108,7 +110,15 @@ TEST_CASE("Stirrer: axis torque is the sum of contact point x force over the bla
     const double torque = blade.torque_about_axis_N_m(p);
     if (moment != 0.0) {
       ++checked;
-      CHECK(torque == Approx(moment).epsilon(1e-9));
+      // The store's loads are each contact's, rounded onto the pass's sum grids (at most half a
+      // unit per component, Simulation::force_sum_grid); the blade balls' centres lie within
+      // 20 mm of the axis.
+      const double room_N_m = blade_contacts * std::sqrt(3.0) / 2 *
+                                  (0.02 * sim->force_sum_grid().unit() + sim->torque_sum_grid().unit()) +
+                              1e-12 * std::abs(moment);
+      INFO("step " << k << ": torque " << torque << " N m, contact moment " << moment << " N m, room " << room_N_m);
+      CHECK(std::abs(torque - moment) <= room_N_m);
+      CHECK(room_N_m <= 1e-7 * std::abs(moment));  // the grid stays fine against the torque
     }
     const double power = blade.drive_power_W(p, sim->time_s());
     if (k > 1) drive_work += 0.5 * sim->settings().time_step_s * (previous_power + power);

@@ -1,17 +1,20 @@
 // Threads change nothing: a small mill-like scene (a pot, a turning blade of prescribed balls,
 // frictional Hertz contacts, gravity, spatial sorting switched on) run for a few hundred steps
 // with 1 and with 2 threads gives bitwise the same state, forces and contact totals. The work
-// items form two shares, each adding its contacts into its own buffer in item order, and each
-// particle adds the shares in order, whichever thread ran them, so no tolerance is needed; a
-// difference in the last bit would grow and show here. With 3 threads there are 3 shares: the
-// same forces added in another order, equal to round-off. And since 1 and 2 threads would agree
-// even if both lost a contact the same way, every particle's force and torque is checked against
-// the sum of the kept contact records (with 1, 2 and 3 threads). Without contact records (each
-// thread's scratch batch reused item after item) the run is bitwise the same again. Split by the
-// threads' measured speed (balance_threads_by_time), two threads stay within round-off of one.
-// And the threads' waits at the force pass's barrier are accounted (Simulation::thread_waits).
-// The energy ledger and the time-step error estimate, which read the contacts on the threads of
-// the step, are bitwise the same on 1 and 2.
+// items form shares, each adding its contacts into its own buffer, and each particle adds the
+// shares; every contact's loads are rounded onto a grid on which these sums are exact
+// (Simulation::force_sum_grid), so the order and grouping do not matter and no tolerance is
+// needed; a difference in the last bit would grow and show here. So 3 and 4 threads (3 and 4
+// shares, cut elsewhere) and the split by the threads' measured speed (balance_threads_by_time)
+// give the same trajectory too; there only the sums over the wall contacts, whose work items
+// follow the split, are grouped otherwise, and agree to round-off. And since 1 and 2 threads
+// would agree even if both lost a contact the same way, every particle's force and torque is
+// checked against the sum of the kept contact records, to within the grid's rounding (with 1 to
+// 4 threads). Without contact records (each
+// thread's scratch batch reused item after item) the run is bitwise the same again. The
+// threads' waits at the force pass's barrier are accounted (Simulation::thread_waits). The
+// energy ledger and the time-step error estimate, which read the contacts on the threads of the
+// step, are bitwise the same on 1 and 2.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -37,7 +40,16 @@ struct Outcome {
   std::size_t rebuilds = 0;
   int threads_used = 0;
   double contact_force_sum_N = 0.0;
+  std::size_t inexact_sum_steps = 0;
 };
+
+/// Particles whose position, velocity, spin or force differ in any bit.
+std::size_t differing(const Outcome& a, const Outcome& b) {
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < a.x.size(); ++k)
+    count += a.x[k] != b.x[k] || a.v[k] != b.v[k] || a.w[k] != b.w[k] || a.f[k] != b.f[k];
+  return count;
+}
 
 /// 2,600 balls of 1.5 mm in a pot of 30 mm radius: a simple cubic lattice pressed by 1 um at
 /// every contact (and onto the floor), with random velocities and spins, around a blade of 9
@@ -95,6 +107,7 @@ Outcome run(int threads, Integrator integrator, int steps, bool records = true, 
   out.totals = sim->contact_totals();
   out.rebuilds = sim->neighbours().rebuild_count();
   out.threads_used = sim->threads_used();
+  out.inexact_sum_steps = sim->steps_with_inexact_sums();
   if (records) out.contact_force_sum_N = test::contact_force_sum(*sim);
   return out;
 }
@@ -117,48 +130,50 @@ TEST_CASE("Threads: 1 and 2 threads give bitwise the same run", "[simulation][th
     CHECK(two.totals.elastic_energy_J == one.totals.elastic_energy_J);
     CHECK(two.totals.friction_power_W == one.totals.friction_power_W);
     CHECK(two.contact_force_sum_N == one.contact_force_sum_N);
-    std::size_t differing = 0;
-    for (std::size_t k = 0; k < one.x.size(); ++k)
-      differing += one.x[k] != two.x[k] || one.v[k] != two.v[k] || one.w[k] != two.w[k] || one.f[k] != two.f[k];
-    CHECK(differing == 0);
+    CHECK(differing(one, two) == 0);
+    // Every pass's loads fitted its grid, so the sums were exact (Simulation::force_sum_grid).
+    CHECK(one.inexact_sum_steps == 0);
+    CHECK(two.inexact_sum_steps == 0);
   }
 }
 
-TEST_CASE("Threads: 3 threads (3 shares, on a team of 2) add the same forces in another order", "[simulation][threads]") {
-  const Outcome one = run(1, Integrator::velocity_verlet, 1), three = run(3, Integrator::velocity_verlet, 1);
+TEST_CASE("Threads: 3 and 4 threads (3 and 4 shares, on a team of 2) give bitwise the same run as 1",
+          "[simulation][threads]") {
+  // More shares cut the items elsewhere and add each particle's parts in another grouping; on
+  // the grid (Simulation::force_sum_grid) every grouping gives the same sum.
+  const Outcome one = run(1, Integrator::velocity_verlet, 300);
   REQUIRE(one.totals.pair_contacts > 500);
-  REQUIRE(three.threads_used >= 2);
-  CHECK(three.totals.pair_contacts == one.totals.pair_contacts);
-  double largest_N = 0.0, worst_N = 0.0;
-  for (std::size_t k = 0; k < one.f.size(); ++k) {
-    largest_N = std::max(largest_N, one.f[k].norm());
-    worst_N = std::max(worst_N, (three.f[k] - one.f[k]).norm());
+  for (int threads : {3, 4}) {
+    INFO(threads << " threads");
+    const Outcome more = run(threads, Integrator::velocity_verlet, 300);
+    REQUIRE(more.threads_used == threads);
+    CHECK(more.rebuilds == one.rebuilds);
+    CHECK(more.totals.pair_contacts == one.totals.pair_contacts);
+    CHECK(differing(one, more) == 0);
+    CHECK(more.inexact_sum_steps == 0);
+    // The wall items follow the split (the candidates of each region), and so does the
+    // grouping of the sums over the wall contacts: equal to round-off.
+    CHECK(more.totals.wall_contacts == one.totals.wall_contacts);
+    CHECK(more.totals.elastic_energy_J == Approx(one.totals.elastic_energy_J).epsilon(1e-12));
+    CHECK(more.totals.friction_power_W == Approx(one.totals.friction_power_W).epsilon(1e-12));
+    CHECK(more.contact_force_sum_N == Approx(one.contact_force_sum_N).epsilon(1e-12));
   }
-  REQUIRE(largest_N > 0.1);
-  INFO("largest force " << largest_N << " N, worst difference " << worst_N << " N");
-  // Round-off of sums of about ten terms: a lost or doubled contact would be ~1e-3 of largest_N.
-  CHECK(worst_N <= 1e-13 * largest_N);
-  // After 300 steps the trajectories still agree to far below a ball's size.
-  const Outcome one_run = run(1, Integrator::velocity_verlet, 300), three_run = run(3, Integrator::velocity_verlet, 300);
-  double worst_m = 0.0;
-  for (std::size_t k = 0; k < one_run.x.size(); ++k) worst_m = std::max(worst_m, (three_run.x[k] - one_run.x[k]).norm());
-  CHECK(worst_m < 1e-9);
 }
 
-TEST_CASE("Threads: split by measured speed, two threads stay within round-off of one", "[simulation][threads]") {
-  // The split follows the threads' timing, so where it falls, and the order of a particle's
-  // additions with it, changes from step to step: the state drifts from the one-thread run by
-  // round-off, which the contacts amplify, but stays far below a ball's size.
+TEST_CASE("Threads: split by measured speed, two threads give bitwise the same run as one", "[simulation][threads]") {
+  // The split follows the threads' timing, so where it falls changes from step to step, and
+  // with it which share adds which of a particle's contacts: on the grid, the same sums.
   const Outcome one = run(1, Integrator::velocity_verlet, 300),
                 balanced = run(2, Integrator::velocity_verlet, 300, true, true);
   REQUIRE(balanced.threads_used == 2);
   CHECK(balanced.rebuilds == one.rebuilds);
   CHECK(balanced.totals.pair_contacts == one.totals.pair_contacts);
-  double worst_m = 0.0;
-  for (std::size_t k = 0; k < one.x.size(); ++k) worst_m = std::max(worst_m, (balanced.x[k] - one.x[k]).norm());
-  CHECK(worst_m < 1e-9);
-  // The contacts carry the same forces, to round-off.
-  CHECK(std::abs(balanced.contact_force_sum_N - one.contact_force_sum_N) <= 1e-9 * std::abs(one.contact_force_sum_N));
+  CHECK(differing(one, balanced) == 0);
+  CHECK(balanced.inexact_sum_steps == 0);
+  // The sums over the wall contacts, grouped by the split's regions, to round-off.
+  CHECK(balanced.totals.wall_contacts == one.totals.wall_contacts);
+  CHECK(balanced.totals.elastic_energy_J == Approx(one.totals.elastic_energy_J).epsilon(1e-12));
+  CHECK(balanced.contact_force_sum_N == Approx(one.contact_force_sum_N).epsilon(1e-12));
 }
 
 TEST_CASE("Threads: every particle's force and torque is the sum of its contacts' records", "[simulation][threads]") {
@@ -179,6 +194,8 @@ TEST_CASE("Threads: every particle's force and torque is the sum of its contacts
     CHECK(sim->threads_used() == c.threads);
     const ParticleStore& p = sim->particles();
     std::vector<Vec3> force(p.size(), Vec3::Zero()), torque(p.size(), Vec3::Zero());
+    std::vector<int> contacts(p.size(), 0);
+    double largest_load_N = 0.0;
     for (std::size_t k = 0; k < p.size(); ++k)
       if (p.motion[k] == Motion::integrated) force[k] = p.mass_kg[k] * Vec3(0, 0, -9.81);
     std::size_t walls = 0;
@@ -186,31 +203,47 @@ TEST_CASE("Threads: every particle's force and torque is the sum of its contacts
       const Vec3 f = r.normal_force_N * kin.normal + r.tangential_force_N;
       // The force acts at the contact point, lever_i along -n from i and lever_j along +n from j.
       const Vec3 t_i = (-ref.lever_i_m * kin.normal).cross(f) + r.extra_torque_on_i_N_m;
+      largest_load_N = std::max(largest_load_N, f.cwiseAbs().maxCoeff());
       force[ref.i] += f;
       torque[ref.i] += t_i;
+      ++contacts[ref.i];
       if (ref.wall != ContactRef::no_wall) {
         ++walls;
         return;
       }
       force[ref.j] -= f;
       torque[ref.j] += (ref.lever_j_m * kin.normal).cross(-f) - r.extra_torque_on_i_N_m;
+      ++contacts[ref.j];
     });
     REQUIRE(walls > 50);
     REQUIRE(sim->contact_totals().pair_contacts > 500);
-    double largest_N = 0.0, worst_N = 0.0, largest_N_m = 0.0, worst_N_m = 0.0;
+    // Each load went onto the pass's grid (Simulation::force_sum_grid), off by at most half a
+    // unit per component; beyond that, the round-off of this loop's own sums of about ten terms.
+    const double force_unit_N = sim->force_sum_grid().unit(), torque_unit_N_m = sim->torque_sum_grid().unit();
+    double largest_N = 0.0, largest_N_m = 0.0, worst_N = 0.0, worst_N_m = 0.0;
     for (std::size_t k = 0; k < p.size(); ++k) {
-      largest_N = std::max(largest_N, force[k].norm());
-      worst_N = std::max(worst_N, (p.force_N[k] - force[k]).norm());
-      largest_N_m = std::max(largest_N_m, torque[k].norm());
-      worst_N_m = std::max(worst_N_m, (p.torque_N_m[k] - torque[k]).norm());
+      largest_N = std::max(largest_N, force[k].cwiseAbs().maxCoeff());
+      largest_N_m = std::max(largest_N_m, torque[k].cwiseAbs().maxCoeff());
     }
-    INFO("force: largest " << largest_N << " N, worst difference " << worst_N << " N; torque: largest "
-                           << largest_N_m << " N m, worst difference " << worst_N_m << " N m");
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      // In units of what the grid and round-off allow: above 1, a load is lost or added twice.
+      const double room_N = 0.5 * contacts[k] * force_unit_N + 1e-14 * largest_N;
+      const double room_N_m = 0.5 * contacts[k] * torque_unit_N_m + 1e-14 * largest_N_m;
+      worst_N = std::max(worst_N, (p.force_N[k] - force[k]).cwiseAbs().maxCoeff() / room_N);
+      worst_N_m = std::max(worst_N_m, (p.torque_N_m[k] - torque[k]).cwiseAbs().maxCoeff() / room_N_m);
+    }
+    INFO("force: largest component " << largest_N << " N, grid unit " << force_unit_N
+                                     << " N, worst difference / room " << worst_N << "; torque: largest "
+                                     << largest_N_m << " N m, unit " << torque_unit_N_m << " N m, worst " << worst_N_m);
     REQUIRE(largest_N > 0.1);
     REQUIRE(largest_N_m > 0.0);
-    // Sums of about ten terms in another order: round-off.
-    CHECK(worst_N <= 1e-13 * largest_N);
-    CHECK(worst_N_m <= 1e-13 * largest_N_m);
+    // The grid's unit is a power of two of 2^-37 to 2^-36 of the largest load of the pass before
+    // (2^16 of headroom), which differs little from this pass's.
+    CHECK(std::ldexp(1.0, std::ilogb(force_unit_N)) == force_unit_N);
+    CHECK(force_unit_N <= std::ldexp(largest_load_N, -35));
+    CHECK(force_unit_N >= std::ldexp(largest_load_N, -38));
+    CHECK(worst_N <= 1.0);
+    CHECK(worst_N_m <= 1.0);
   }
 }
 

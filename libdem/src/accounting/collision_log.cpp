@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <string>
 #include <tuple>
 
@@ -43,8 +44,10 @@ void CollisionLog::observe(const Simulation& sim) {
       e.wall = key.wall;
       // First touch: the overlap extrapolated back to zero with its rate, within the last step.
       // At the first observation the previous step was not seen: the event started in it only
-      // if that extrapolation says so, else it was already under way.
-      const double back = k.overlap_rate_m_per_s > 0.0 ? k.overlap_m / k.overlap_rate_m_per_s : dt;
+      // if that extrapolation says so, else it was already under way (as is one at rest or
+      // parting, whose overlap does not grow: one step's round-off must not make it new).
+      const double back = k.overlap_rate_m_per_s > 0.0 ? k.overlap_m / k.overlap_rate_m_per_s
+                                                       : std::numeric_limits<double>::infinity();
       e.complete = continuous || back <= dt;
       e.start_time_s = t - (e.complete ? std::min(back, dt) : 0.0);
       e.normal_impact_speed_m_per_s = k.overlap_rate_m_per_s;

@@ -214,6 +214,8 @@ json run_scene(Scene& scene, const RunOptions& options) {
                 {"threads", sim.threads_used()},
                 {"force_pass_on_threads_s", sim.thread_waits().force_pass_s},
                 {"barrier_wait_s", sim.thread_waits().barrier_wait_s},
+                {"force_sum_unit_N", sim.force_sum_grid().unit()},
+                {"steps_with_inexact_force_sums", sim.steps_with_inexact_sums()},
                 {"completed", error.empty()}};
     if (!error.empty()) s["error"] = error;
     if (blades) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -36,6 +37,36 @@ int team_size() {
 #else
   return 1;
 #endif
+}
+
+// Bounds on every component of the loads of a group's contacts, for the next pass's sum grids:
+// the force's by |F_n| + |F_t|_1 (the normal is a unit vector), the torque's by
+// lever |F_t|_1 + |T_extra|_1 with the lever at most the largest radius. The max of doubles that
+// are not negative is the max of their bit patterns as integers, a reduction the compiler runs
+// in SIMD lanes (one of doubles it leaves scalar; a max per load in add_loads' loop cost 2% of
+// the step).
+struct LoadBounds {
+  double force_N, torque_N_m;
+};
+LoadBounds largest_load_bounds(const ContactColumns& columns, std::size_t count, double largest_radius_m) {
+  using F = ContactField;
+  // max over k of |a| + |b| + |c| (+ |d|)
+  auto largest_sum_of_abs = [count](const double* a, const double* b, const double* c, const double* d) {
+    std::uint64_t largest = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const double sum = (d ? std::abs(d[k]) : 0.0) + std::abs(a[k]) + std::abs(b[k]) + std::abs(c[k]);
+      const auto bits = std::bit_cast<std::uint64_t>(sum);
+      largest = bits > largest ? bits : largest;
+    }
+    return std::bit_cast<double>(largest);
+  };
+  const double *tx = columns[F::tangential_force_x], *ty = columns[F::tangential_force_y],
+               *tz = columns[F::tangential_force_z];
+  const double* extra = columns[F::extra_torque_x];
+  const double extra_N_m =
+      extra ? largest_sum_of_abs(extra, columns[F::extra_torque_y], columns[F::extra_torque_z], nullptr) : 0.0;
+  return {largest_sum_of_abs(tx, ty, tz, columns[F::normal_force_N]),
+          largest_radius_m * largest_sum_of_abs(tx, ty, tz, nullptr) + extra_N_m};
 }
 
 }  // namespace
@@ -118,7 +149,9 @@ void Simulation::rebuild_neighbours() {
   ParticleStore& p = particles_;
   // A run that went unstable between two guard checks reaches the grid with non-finite
   // positions, which have no cell: stop it here, naming the ball.
+  largest_radius_m_ = 0.0;  // for the torque's sum grid (choose_sum_grids)
   for (std::size_t k = 0; k < p.size(); ++k) {
+    largest_radius_m_ = std::max(largest_radius_m_, p.radius_m[k]);
     if (p.position_m[k].allFinite()) continue;
     std::ostringstream os;
     os.precision(9);
@@ -310,7 +343,10 @@ void Simulation::plan_work() {
   for (int r = 1; r < shares; ++r)
     if (item_split_[r] < pair_items_) region_start_[r] = start[item_split_[r]];
 
-  // The wall items of each share: the candidates of its region, wall by wall.
+  // The wall items of each share: the candidates of its region, wall by wall. They follow the
+  // split, and so do the contact groups of the walls: fixed chunks of the lists, not cut at the
+  // regions, cost the falling charge of the reference run 15% of its two-thread pass (many
+  // small items, and chunks reaching across a region's end).
   const auto& lists = neighbours_->wall_candidates();
   wall_item_split_.assign(shares + 1, 0);
   for (int r = 0; r < shares; ++r) {
@@ -354,6 +390,37 @@ void Simulation::update_share_speeds() {
   share_speed_.resize(shares, 1.0);
   for (std::size_t s = 0; s < shares; ++s)
     share_speed_[s] = first ? speed(s) / mean : 0.8 * share_speed_[s] + 0.2 * speed(s) / mean;
+}
+
+void Simulation::choose_sum_grids() {
+  // From the last pass's largest loads: they change little from one step to the next, against
+  // the grid's 2^16 of headroom. A pass without loads keeps the grid it had.
+  if (largest_force_N_ > 0.0) force_grid_ = SumGrid::for_terms_up_to(largest_force_N_);
+  if (largest_torque_N_m_ > 0.0) torque_grid_ = SumGrid::for_terms_up_to(largest_torque_N_m_);
+  if (force_grid_.unit() > 0.0) return;
+  // No load seen yet: 2^8 times the heaviest weight stands in for the largest load. A first
+  // impact's force, from one step's overlap, can be 10^4 weights (3 mm alumina onto steel at
+  // 0.44 m/s, 1 um: 10 N), and this grid holds loads up to 2^19 weights; its unit, 2^-28 of a
+  // weight, serves for one pass. Without gravity there is no scale: the first loads are added as
+  // they are, and the pass counts as inexact.
+  double weight_N = 0.0;
+  const ParticleStore& p = particles_;
+  const double g = settings_.gravity_m_per_s2.norm();
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (p.motion[k] == Motion::integrated) weight_N = std::max(weight_N, p.mass_kg[k] * g);
+  const double first_load_N = std::ldexp(weight_N, 8);
+  force_grid_ = SumGrid::for_terms_up_to(first_load_N);
+  torque_grid_ = SumGrid::for_terms_up_to(first_load_N * largest_radius_m_);
+}
+
+void Simulation::follow_largest_loads() {
+  largest_force_N_ = largest_torque_N_m_ = 0.0;
+  for (const ForceShare& s : shares_) {
+    largest_force_N_ = std::max(largest_force_N_, s.largest_force_N);
+    largest_torque_N_m_ = std::max(largest_torque_N_m_, s.largest_torque_N_m);
+  }
+  if (!force_grid_.exact_for(largest_force_N_) || (has_torque_ && !torque_grid_.exact_for(largest_torque_N_m_)))
+    ++steps_with_inexact_sums_;
 }
 
 void Simulation::fit_share_buffers() {
@@ -482,7 +549,9 @@ void Simulation::compute_forces(ThenMove then) {
     }
   }
   item_totals_.assign(items_.size(), ContactTotals{});
+  choose_sum_grids();
   for (ForceShare& share : shares_) {
+    share.largest_force_N = share.largest_torque_N_m = 0.0;
     share.error = nullptr;
     share.missing_pair = ~std::size_t{0};
     share.missing_wall_particle = ~std::size_t{0};
@@ -536,6 +605,7 @@ void Simulation::compute_forces(ThenMove then) {
     account_waits(std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count());
   }
   if (timed) update_share_speeds();
+  follow_largest_loads();
   if (failed)  // the buffers must be zero for the next step
     for (ForceShare& share : shares_) {
       std::fill(share.force_N.begin(), share.force_N.end(), Vec3::Zero());
@@ -750,6 +820,9 @@ void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState&
       tally.tangential_damping_power_W += columns[F::tangential_damping_power_W][k];
       tally.friction_power_W += columns[F::friction_power_W][k];
     }
+    const LoadBounds bounds = largest_load_bounds(columns, group.batch.size(), largest_radius_m_);
+    share.largest_force_N = std::max(share.largest_force_N, bounds.force_N);
+    share.largest_torque_N_m = std::max(share.largest_torque_N_m, bounds.torque_N_m);
     if (!records_kept_) group.clear();
   }
 }
@@ -772,13 +845,17 @@ void Simulation::add_loads(const Group& group, ForceShare& share) {
   auto torque_of = [&, torque = share.torque_N_m.data(), store = particles_.torque_N_m.data()](std::uint32_t k) -> Vec3& {
     return k - direct_first < direct_count ? store[k] : torque[k - first];
   };
+  // Each load on the step's grid (SumGrid): then a particle's sum is exact, the same bits in
+  // whatever order and grouping its contacts were added, so the split of the work may follow
+  // the threads' speed and any number of threads gives the same run.
+  const SumGrid force_grid = force_grid_, torque_grid = torque_grid_;
   using F = ContactField;
   const ContactColumns b = group.batch.columns();
   for (std::size_t k = 0; k < group.refs.size(); ++k) {
     const ContactRef& ref = group.refs[k];
     const Vec3 normal(b[F::normal_x][k], b[F::normal_y][k], b[F::normal_z][k]);
     const Vec3 tangential(b[F::tangential_force_x][k], b[F::tangential_force_y][k], b[F::tangential_force_z][k]);
-    const Vec3 f = b[F::normal_force_N][k] * normal + tangential;
+    const Vec3 f = force_grid.round(Vec3(b[F::normal_force_N][k] * normal + tangential));
     const bool pair = ref.wall == ContactRef::no_wall;
     force_of(ref.i) += f;
     if (pair) force_of(ref.j) -= f;
@@ -787,8 +864,11 @@ void Simulation::add_loads(const Group& group, ForceShare& share) {
     const Vec3 n_cross_ft = normal.cross(tangential);
     const Vec3 extra = b[F::extra_torque_x] ? Vec3(b[F::extra_torque_x][k], b[F::extra_torque_y][k], b[F::extra_torque_z][k])
                                             : Vec3::Zero();
-    torque_of(ref.i) += -ref.lever_i_m * n_cross_ft + extra;
-    if (pair) torque_of(ref.j) += -ref.lever_j_m * n_cross_ft - extra;
+    const Vec3 torque_i = torque_grid.round(Vec3(-ref.lever_i_m * n_cross_ft + extra));
+    torque_of(ref.i) += torque_i;
+    if (!pair) continue;
+    const Vec3 torque_j = torque_grid.round(Vec3(-ref.lever_j_m * n_cross_ft - extra));
+    torque_of(ref.j) += torque_j;
   }
 }
 
@@ -812,27 +892,27 @@ void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, 
   const ForceShare* direct = share_first;
   for (std::size_t k = first; k < last; ++k) {
     const bool integrated = p.motion[k] == Motion::integrated;
-    Vec3 force = (has_gravity_ && integrated) ? Vec3(p.mass_kg[k] * gravity) : Vec3::Zero();
-    Vec3 moment = Vec3::Zero();
+    Vec3 load = Vec3::Zero(), moment = Vec3::Zero();
     while (direct < share_last && direct->direct_last <= k) ++direct;
     if (direct < share_last && direct->direct_first <= k) {
-      // Only this share reached k, and it added into the store: the same one addition after gravity.
-      force += p.force_N[k];
-      if (torque) moment += p.torque_N_m[k];
+      // Only this share reached k, and it added into the store.
+      load = p.force_N[k];
+      if (torque) moment = p.torque_N_m[k];
     } else {
-      // In share order, whichever thread filled a share; each buffer is left at zero.
+      // The shares' parts, exact on the step's grid (add_loads); each buffer is left at zero.
       for (ForceShare* share_at = share_first; share_at < share_last; ++share_at) {
         ForceShare& share = *share_at;
         const std::size_t e = k - share.first_particle;  // wraps past the end below the window
         if (e >= share.force_N.size()) continue;
-        force += share.force_N[e];
+        load += share.force_N[e];
         share.force_N[e].setZero();
         if (!torque) continue;
         moment += share.torque_N_m[e];
         share.torque_N_m[e].setZero();
       }
     }
-    p.force_N[k] = force;
+    // The weight last, once, off the grid: the same one rounding whoever added the contacts.
+    p.force_N[k] = (has_gravity_ && integrated) ? Vec3(p.mass_kg[k] * gravity + load) : load;
     p.torque_N_m[k] = moment;
     if (!integrated) continue;
     switch (then) {

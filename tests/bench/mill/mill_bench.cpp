@@ -16,7 +16,8 @@
 //                 the driver always does, for its energy ledger); without it the bare steps keep
 //                 none, as nothing reads them
 // --balance-by-time  split the force pass by the threads' measured speed
-//                 (SimulationSettings::balance_threads_by_time; results then depend on timing)
+//                 (SimulationSettings::balance_threads_by_time; the same trajectory, the wall
+//                 contacts' totals to round-off)
 // --speedup-blocks B  the speed-up of --threads T over one thread within this one run: blocks of
 //                 B steps on 1 and on T threads in turn (pairs, the order swapped from pair to
 //                 pair), after one untimed step (the first neighbour build), --steps in all. The
@@ -174,7 +175,7 @@ int run(const Options& o) {
       "\"ns_per_particle_step\": {:.5g}, \"particle_steps_per_s\": {:.5g}, \"neighbour_rebuilds\": {}, "
       "\"pair_candidates\": {}, \"pair_contacts\": {}, \"wall_contacts\": {}, \"library_bytes_per_ball\": {:.1f}, "
       "\"store_bytes_per_ball\": {:.1f}, \"neighbour_list_bytes_per_ball\": {:.1f}, \"peak_rss_bytes_per_ball\": {:.1f}, "
-      "\"force_pass_on_threads_s\": {:.6g}, \"barrier_wait_s\": [{:.4g}]",
+      "\"force_pass_on_threads_s\": {:.6g}, \"barrier_wait_s\": [{:.4g}], \"steps_with_inexact_force_sums\": {}",
       n, sim.step_count(), sim.thread_count(), o.driver_dir.empty() ? "false" : "true",
       sim.settings().keep_contact_records ? "true" : "false", sim.settings().balance_threads_by_time ? "true" : "false",
       wall_s,
@@ -182,7 +183,8 @@ int run(const Options& o) {
       sim.neighbours().rebuild_count(), sim.neighbours().pairs().size(), c.pair_contacts, c.wall_contacts,
       double(sim.memory_bytes()) / double(n), double(sim.particles().memory_bytes()) / double(n),
       double(sim.neighbours().memory_bytes()) / double(n), 1024.0 * double(peak_kB) / double(n),
-      sim.thread_waits().force_pass_s, fmt::join(sim.thread_waits().barrier_wait_s, ", "));
+      sim.thread_waits().force_pass_s, fmt::join(sim.thread_waits().barrier_wait_s, ", "),
+      sim.steps_with_inexact_sums());
   if (o.split_at > 0 && o.split_at < steps && o.driver_dir.empty()) {
     const double first_s = std::chrono::duration<double>(split_time - start).count();
     const double second_s = wall_s - first_s;

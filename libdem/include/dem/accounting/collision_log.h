@@ -25,7 +25,8 @@ struct CollisionEvent {
   double normal_impact_speed_m_per_s = 0.0, tangential_impact_speed_m_per_s = 0.0;
   double dissipated_J = 0.0;  ///< normal and tangential damping and friction over the event
   /// False when the event was already under way at the first observation (its overlap
-  /// extrapolates to a first touch before the previous step) or still open at finish().
+  /// extrapolates to a first touch before the previous step, or does not grow) or still open
+  /// at finish().
   bool complete = true;
 
   double duration_s() const { return end_time_s - start_time_s; }

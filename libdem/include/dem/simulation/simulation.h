@@ -9,11 +9,14 @@
 // scene without them.
 //
 // Threads (OpenMP): the items form max(2, threads) shares of contiguous items (one region of the
-// store each), each with its own force buffer over the particles it reaches, summed in share
-// order; so a run gives bitwise the same results with 1 and 2
-// threads (tests/unit/threads_determinism_test), and with T > 2 threads it sums T shares (the
-// same forces, added in another order). SimulationSettings::balance_threads_by_time trades that
-// for a split by the threads' measured speed. At a neighbour rebuild the simulation may reorder the
+// store each), each with its own force buffer over the particles it reaches. Every contact's
+// force and torques are rounded onto a grid of one power of two (force_sum_grid, about 2^-37 of
+// the largest load) on which these sums are exact, so a particle's force does not depend on the
+// order or grouping of its contacts: a run's trajectory is bitwise the same on any number of
+// threads and with the split by measured speed (SimulationSettings::balance_threads_by_time)
+// (tests/unit/threads_determinism_test). Sums over the wall contacts (contact_totals, the groups
+// of for_each_contact_in_group) follow the split's regions: bitwise the same on 1 and 2 threads
+// by estimate, to round-off otherwise. At a neighbour rebuild the simulation may reorder the
 // particle store into cell order (spatial sort, SimulationSettings::spatial_sort_*): hold stable
 // ids, not dense indices, across steps.
 #include <algorithm>
@@ -26,6 +29,7 @@
 
 #include "dem/contact/contact_law.h"
 #include "dem/contact/interaction_table.h"
+#include "dem/core/sum_grid.h"
 #include "dem/geometry/wall.h"
 #include "dem/integrate/integrator.h"
 #include "dem/neighbour/neighbour_list.h"
@@ -47,10 +51,11 @@ struct SimulationSettings {
   std::size_t min_work_per_thread = 30000;
   /// Split the force pass between the threads by their measured speed over the last steps, not
   /// by estimated work alone, so that on cores of different speeds they finish together. The
-  /// split then depends on timing, and with it the order in which a particle's forces are
-  /// added: a run differs from the one-thread run, and from itself, by round-off (which grows
-  /// along a trajectory like any perturbation). False: the split is by estimated work, and a run
-  /// is bitwise the same on one and two threads.
+  /// trajectory is still bitwise that of one thread (the forces are sums on a grid, exact in any
+  /// order); the sums over the wall contacts, whose work items follow the split, then depend on
+  /// timing in the last bits (contact_totals, and what observers such as the energy ledger add
+  /// over the contact groups). False: the split is by estimated work, and everything is bitwise
+  /// the same on one and two threads.
   bool balance_threads_by_time = false;
   /// Reorder the store into cell order at every this many neighbour rebuilds (0: never) ...
   int spatial_sort_every_rebuilds = 10;
@@ -161,6 +166,17 @@ class Simulation {
   };
   const ThreadWaits& thread_waits() const { return thread_waits_; }
 
+  /// The grids the last force pass rounded each contact's force and torques onto (SumGrid):
+  /// their unit is a power of two, 2^-37 to 2^-36 of the pass before's largest load component, so a
+  /// particle's sum is exact and the run the same, bitwise, on any number of threads and any
+  /// split of the work. Each load's rounding error is at most half a unit.
+  const SumGrid& force_sum_grid() const { return force_grid_; }
+  const SumGrid& torque_sum_grid() const { return torque_grid_; }
+  /// Force passes whose loads outgrew the grid (a load about 2^10 times the last pass's
+  /// largest, or the first loads of a scene without gravity): their sums rounded as usual, and
+  /// may differ in the last bits with the split. Zero in the runs the tests and benchmarks make.
+  std::size_t steps_with_inexact_sums() const { return steps_with_inexact_sums_; }
+
  private:
   /// The touching contacts of one work item (a chunk of candidates) and one interaction; in
   /// groups_ by item, then interaction, whatever the number of threads. On cache lines of its
@@ -181,8 +197,8 @@ class Simulation {
   };
   /// The forces and torques that one share of the work items puts on the particles. The items
   /// are split into force_shares() runs, each with its own buffer, and a particle's force is the
-  /// sum of the shares in share order: the same additions in the same order with 1 or 2
-  /// threads. A share's items are the pairs of one region of the store
+  /// sum of the shares: exact, as every load is on the pass's grid (force_sum_grid), so the
+  /// same whichever shares hold which loads. A share's items are the pairs of one region of the store
   /// (cell order: one part of the bed) and the wall candidates of its particles, so its buffer
   /// covers only the particles its items reach (a region and the cells next to it), not the
   /// whole store. Zero between steps. On cache lines of its own, as Group: its thread writes
@@ -198,6 +214,8 @@ class Simulation {
     /// What the share's items found. No exception may leave a parallel region, so a share keeps
     /// its first one and the step rethrows the first share's afterwards.
     std::exception_ptr error;
+    /// Bounds on the components of the loads the share added this pass (for the next grids).
+    double largest_force_N = 0.0, largest_torque_N_m = 0.0;
     std::size_t missing_pair = ~std::size_t{0};  ///< a touching pair without an interaction
     std::size_t missing_wall = 0, missing_wall_particle = ~std::size_t{0};
   };
@@ -241,6 +259,10 @@ class Simulation {
   void account_waits(double pass_s);
   /// With balance_threads_by_time: the threads' speeds in the last pass, into share_speed_.
   void update_share_speeds();
+  /// The pass's grids, from the last pass's largest loads (or the heaviest weight at first).
+  void choose_sum_grids();
+  /// The pass's largest loads, and whether they outgrew the pass's grids.
+  void follow_largest_loads();
   /// Sizes each share's buffer to the particles its items reach.
   void fit_share_buffers();
   /// Splits the sum of the particles into each region's early run and the late zones between them.
@@ -327,6 +349,10 @@ class Simulation {
   bool has_torque_ = true;
   bool rebuild_due_ = false;
   ThreadWaits thread_waits_;
+  SumGrid force_grid_, torque_grid_;  ///< of the last force pass (add_loads)
+  double largest_force_N_ = 0.0, largest_torque_N_m_ = 0.0;  ///< bounds on the last pass's load components
+  double largest_radius_m_ = 0.0;  ///< at the last neighbour rebuild
+  std::size_t steps_with_inexact_sums_ = 0;
 };
 
 }  // namespace dem
