@@ -10,11 +10,10 @@
 // follow the split, are grouped otherwise, and agree to round-off. And since 1 and 2 threads
 // would agree even if both lost a contact the same way, every particle's force and torque is
 // checked against the sum of the kept contact records, to within the grid's rounding (with 1 to
-// 4 threads). Without contact records (each
-// thread's scratch batch reused item after item) the run is bitwise the same again. The
-// threads' waits at the force pass's barrier are accounted (Simulation::thread_waits). The
-// energy ledger and the time-step error estimate, which read the contacts on the threads of the
-// step, are bitwise the same on 1 and 2.
+// 4 threads). Without contact records (each thread's scratch batch reused item after item) the
+// run is bitwise the same again. The threads' waits at the force pass's barrier are accounted
+// (Simulation::thread_waits). The energy ledger and the time-step error estimate, which read the
+// contacts on the threads of the step, are bitwise the same on 1 and 2.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -237,10 +236,11 @@ TEST_CASE("Threads: every particle's force and torque is the sum of its contacts
                                      << largest_N_m << " N m, unit " << torque_unit_N_m << " N m, worst " << worst_N_m);
     REQUIRE(largest_N > 0.1);
     REQUIRE(largest_N_m > 0.0);
-    // The grid's unit is a power of two of 2^-37 to 2^-36 of the largest load of the pass before
-    // (2^16 of headroom), which differs little from this pass's.
+    // The grid's unit is a power of two of 2^-37 to 2^-36 of a bound on the largest load of the
+    // pass before (|F_n| + |F_t|_1, up to 3.5 times the largest component; 2^16 of headroom),
+    // whose loads differ little from this pass's.
     CHECK(std::ldexp(1.0, std::ilogb(force_unit_N)) == force_unit_N);
-    CHECK(force_unit_N <= std::ldexp(largest_load_N, -35));
+    CHECK(force_unit_N <= std::ldexp(largest_load_N, -33));
     CHECK(force_unit_N >= std::ldexp(largest_load_N, -38));
     CHECK(worst_N <= 1.0);
     CHECK(worst_N_m <= 1.0);

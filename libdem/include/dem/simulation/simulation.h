@@ -10,8 +10,8 @@
 //
 // Threads (OpenMP): the items form max(2, threads) shares of contiguous items (one region of the
 // store each), each with its own force buffer over the particles it reaches. Every contact's
-// force and torques are rounded onto a grid of one power of two (force_sum_grid, about 2^-37 of
-// the largest load) on which these sums are exact, so a particle's force does not depend on the
+// force and torques are rounded onto a grid of one power of two (force_sum_grid, 2^-37 to 2^-34
+// of the largest load) on which these sums are exact, so a particle's force does not depend on the
 // order or grouping of its contacts: a run's trajectory is bitwise the same on any number of
 // threads and with the split by measured speed (SimulationSettings::balance_threads_by_time)
 // (tests/unit/threads_determinism_test). Sums over the wall contacts (contact_totals, the groups
@@ -166,10 +166,11 @@ class Simulation {
   };
   const ThreadWaits& thread_waits() const { return thread_waits_; }
 
-  /// The grids the last force pass rounded each contact's force and torques onto (SumGrid):
-  /// their unit is a power of two, 2^-37 to 2^-36 of the pass before's largest load component, so a
-  /// particle's sum is exact and the run the same, bitwise, on any number of threads and any
-  /// split of the work. Each load's rounding error is at most half a unit.
+  /// The grids the last force pass rounded each contact's force and torques onto (SumGrid): their
+  /// unit is a power of two, 2^-37 to 2^-36 of a bound on the pass before's largest load
+  /// component (|F_n| + |F_t|_1 for the force, at most 3.5 times the component), so a particle's
+  /// sum is exact and the run the same, bitwise, on any number of threads and any split of the
+  /// work. Each load's rounding error is at most half a unit.
   const SumGrid& force_sum_grid() const { return force_grid_; }
   const SumGrid& torque_sum_grid() const { return torque_grid_; }
   /// Force passes whose loads outgrew the grid (a load about 2^10 times the last pass's
