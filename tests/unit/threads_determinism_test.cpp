@@ -111,6 +111,20 @@ Outcome run(int threads, Integrator integrator, int steps, bool records = true, 
   return out;
 }
 
+/// A run with the work split otherwise than `one`'s: the same trajectory, bitwise, from exact
+/// force sums. The wall items follow the split (the candidates of each region), and so does the
+/// grouping of the sums over the wall contacts: equal to round-off.
+void check_same_trajectory(const Outcome& one, const Outcome& other) {
+  CHECK(other.rebuilds == one.rebuilds);
+  CHECK(other.totals.pair_contacts == one.totals.pair_contacts);
+  CHECK(differing(one, other) == 0);
+  CHECK(other.inexact_sum_steps == 0);
+  CHECK(other.totals.wall_contacts == one.totals.wall_contacts);
+  CHECK(other.totals.elastic_energy_J == Approx(one.totals.elastic_energy_J).epsilon(1e-12));
+  CHECK(other.totals.friction_power_W == Approx(one.totals.friction_power_W).epsilon(1e-12));
+  CHECK(other.contact_force_sum_N == Approx(one.contact_force_sum_N).epsilon(1e-12));
+}
+
 }  // namespace
 
 TEST_CASE("Threads: 1 and 2 threads give bitwise the same run", "[simulation][threads]") {
@@ -146,16 +160,7 @@ TEST_CASE("Threads: 3 and 4 threads (3 and 4 shares, on a team of 2) give bitwis
     INFO(threads << " threads");
     const Outcome more = run(threads, Integrator::velocity_verlet, 300);
     REQUIRE(more.threads_used == threads);
-    CHECK(more.rebuilds == one.rebuilds);
-    CHECK(more.totals.pair_contacts == one.totals.pair_contacts);
-    CHECK(differing(one, more) == 0);
-    CHECK(more.inexact_sum_steps == 0);
-    // The wall items follow the split (the candidates of each region), and so does the
-    // grouping of the sums over the wall contacts: equal to round-off.
-    CHECK(more.totals.wall_contacts == one.totals.wall_contacts);
-    CHECK(more.totals.elastic_energy_J == Approx(one.totals.elastic_energy_J).epsilon(1e-12));
-    CHECK(more.totals.friction_power_W == Approx(one.totals.friction_power_W).epsilon(1e-12));
-    CHECK(more.contact_force_sum_N == Approx(one.contact_force_sum_N).epsilon(1e-12));
+    check_same_trajectory(one, more);
   }
 }
 
@@ -165,14 +170,7 @@ TEST_CASE("Threads: split by measured speed, two threads give bitwise the same r
   const Outcome one = run(1, Integrator::velocity_verlet, 300),
                 balanced = run(2, Integrator::velocity_verlet, 300, true, true);
   REQUIRE(balanced.threads_used == 2);
-  CHECK(balanced.rebuilds == one.rebuilds);
-  CHECK(balanced.totals.pair_contacts == one.totals.pair_contacts);
-  CHECK(differing(one, balanced) == 0);
-  CHECK(balanced.inexact_sum_steps == 0);
-  // The sums over the wall contacts, grouped by the split's regions, to round-off.
-  CHECK(balanced.totals.wall_contacts == one.totals.wall_contacts);
-  CHECK(balanced.totals.elastic_energy_J == Approx(one.totals.elastic_energy_J).epsilon(1e-12));
-  CHECK(balanced.contact_force_sum_N == Approx(one.contact_force_sum_N).epsilon(1e-12));
+  check_same_trajectory(one, balanced);
 }
 
 TEST_CASE("Threads: every particle's force and torque is the sum of its contacts' records", "[simulation][threads]") {
