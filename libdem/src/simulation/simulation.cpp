@@ -69,6 +69,19 @@ LoadBounds largest_load_bounds(const ContactColumns& columns, std::size_t count,
           largest_radius_m * largest_sum_of_abs(tx, ty, tz, nullptr) + extra_N_m};
 }
 
+// Hands out the indices 0 .. count - 1 to two takers from the two ends, the one from below the
+// lowest left, the other the highest left, until they meet; count when none is left. claims
+// holds how many each has taken: from below | from above << 32.
+std::uint64_t take_from_end(std::atomic<std::uint64_t>& claims, std::uint64_t count, bool from_below) {
+  const std::uint64_t one_above = std::uint64_t{1} << 32;
+  for (std::uint64_t seen = claims.load(std::memory_order_relaxed);;) {
+    const std::uint64_t taken_below = seen & (one_above - 1), taken_above = seen >> 32;
+    if (taken_below + taken_above >= count) return count;
+    if (claims.compare_exchange_weak(seen, seen + (from_below ? 1 : one_above), std::memory_order_relaxed))
+      return from_below ? taken_below : count - 1 - taken_above;
+  }
+}
+
 }  // namespace
 
 void Simulation::Group::restart() {
@@ -342,6 +355,20 @@ void Simulation::plan_work() {
   region_start_[0] = 0;
   for (int r = 1; r < shares; ++r)
     if (item_split_[r] < pair_items_) region_start_[r] = start[item_split_[r]];
+  // Around each cut, a twentieth of the items of each share on either side goes to whichever
+  // of the two threads comes first (the pass takes them from the two ends): the cut then moves
+  // within the step to where the threads' actual speeds put it. The forces are exact sums, so
+  // who adds an item's loads changes nothing. (A tenth: two threads 0.966 of the time without,
+  // one thread 1.026; a twentieth: 0.956 and 1.018, docs/performance.md.)
+  contested_.assign(shares + 1, {0, 0});
+  if (contested_claims_.size() < contested_.size())
+    contested_claims_ = std::vector<std::atomic<std::uint64_t>>(contested_.size());
+  auto twentieth = [](std::size_t items) { return items >= 2 ? (items + 19) / 20 : 0; };  // at most half
+  for (int b = 1; b < shares; ++b) {
+    contested_[b] = {item_split_[b] - twentieth(item_split_[b] - item_split_[b - 1]),
+                     item_split_[b] + twentieth(item_split_[b + 1] - item_split_[b])};
+    contested_claims_[b].store(0, std::memory_order_relaxed);
+  }
 
   // The wall items of each share: the candidates of its region, wall by wall. They follow the
   // split, and so do the contact groups of the walls: fixed chunks of the lists, not cut at the
@@ -374,12 +401,11 @@ void Simulation::account_waits(double pass_s) {
 }
 
 void Simulation::update_share_speeds() {
-  // Share s ran on thread s (one share per thread). Averaged over about the last five steps:
-  // one step's times move with the machine's interrupts.
+  // Share s ran on thread s (one share per thread), with the contested items it took. Averaged
+  // over about the last five steps: one step's times move with the machine's interrupts.
   const std::size_t shares = shares_.size();
   auto speed = [&](std::size_t s) {  // estimated work per second
-    double work = 0.0;
-    for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) work += double(item_cost_[q]);
+    double work = thread_state_[s].work_done;
     work += double(particle_cost * (early_run_[s].last - early_run_[s].first));
     return work / std::max(thread_state_[s].share_s, 1e-9);
   };
@@ -430,7 +456,10 @@ void Simulation::fit_share_buffers() {
   for (int r = 0; r < shares; ++r) {
     ForceShare& share = shares_[r];
     std::size_t first = region_start_[r], last = region_start_[r + 1];
-    for (std::size_t q = item_split_[r]; q < item_split_[r + 1]; ++q) {
+    // Its items, and those it may take at its cuts.
+    const std::size_t first_item = r > 0 ? contested_[r].first : 0;
+    const std::size_t last_item = r + 1 < shares ? contested_[r + 1].last : pair_items_;
+    for (std::size_t q = first_item; q < last_item; ++q) {
       first = std::min<std::size_t>(first, pair_item_reach_[q].first);
       last = std::max<std::size_t>(last, pair_item_reach_[q].last + 1);
     }
@@ -498,17 +527,9 @@ void Simulation::sum_late_zone(ThenMove then, std::size_t zone, int thread, Thre
   // Two threads take chunks from the two ends, the lower thread from below: each starts with
   // the particles of its own region, and they meet wherever the work splits evenly.
   constexpr std::size_t chunk = 64;
-  const std::uint64_t chunks = (z.last - z.first + chunk - 1) / chunk, one_above = std::uint64_t{1} << 32;
-  const bool from_below = thread == below;
-  std::atomic<std::uint64_t>& claims = late_claims_[zone];  // chunks taken: below | above << 32
-  for (std::uint64_t seen = claims.load(std::memory_order_relaxed);;) {
-    const std::uint64_t taken_below = seen & (one_above - 1), taken_above = seen >> 32;
-    if (taken_below + taken_above >= chunks) return;
-    if (!claims.compare_exchange_weak(seen, seen + (from_below ? 1 : one_above), std::memory_order_relaxed)) continue;
-    const std::uint64_t c = from_below ? taken_below : chunks - 1 - taken_above;
+  const std::uint64_t chunks = (z.last - z.first + chunk - 1) / chunk;
+  for (std::uint64_t c; (c = take_from_end(late_claims_[zone], chunks, thread == below)) < chunks;)
     sum_forces(then, z.first + c * chunk, std::min<std::size_t>(z.last, z.first + (c + 1) * chunk), state);
-    seen = claims.load(std::memory_order_relaxed);
-  }
 }
 
 void Simulation::compute_forces(ThenMove then) {
@@ -542,6 +563,7 @@ void Simulation::compute_forces(ThenMove then) {
   for (ThreadState& s : thread_state_) {
     s.moved_too_far = false;
     s.share_s = 0.0;
+    s.work_done = 0.0;
     s.scratch.resize(records_kept_ ? 0 : interactions);
     for (std::size_t g = 0; g < s.scratch.size(); ++g) {
       prepare(s.scratch[g], g);
@@ -569,12 +591,24 @@ void Simulation::compute_forces(ThenMove then) {
     // would give one share the dense bottom of a bed and the other its sparse top.
     for (int s = t; s < shares; s += team) {
       ForceShare& share = shares_[s];
-      for (std::size_t q = item_split_[s]; q < item_split_[s + 1]; ++q) {
+      auto run_pair_item = [&](std::size_t q) {
         // Just ahead of the item, so that the zeroed lines are still in cache when its loads come.
         zero_direct_loads(share, std::size_t{pair_item_reach_[q].last} + 1);
         (this->*gather_pairs)(q, share, state);
         evaluate_item(q, share, state);
-      }
+        state.work_done += double(item_cost_[q]);
+      };
+      const std::size_t own_first = s > 0 ? contested_[s].last : 0;
+      const std::size_t own_last = s + 1 < shares ? contested_[s + 1].first : pair_items_;
+      for (std::size_t q = own_first; q < own_last; ++q) run_pair_item(q);
+      // Then the contested items at its cuts, from the end next to its own (plan_work).
+      auto take_contested = [&](int cut, bool from_below) {
+        const std::size_t first = contested_[cut].first, count = contested_[cut].last - first;
+        for (std::size_t k; (k = take_from_end(contested_claims_[cut], count, from_below)) < count;)
+          run_pair_item(first + k);
+      };
+      if (s + 1 < shares) take_contested(s + 1, true);
+      if (s > 0) take_contested(s, false);
       zero_direct_loads(share, share.direct_last);  // those no pair item reaches (walls only, or none)
       for (std::size_t q = wall_item_split_[s]; q < wall_item_split_[s + 1]; ++q) {
         gather_wall_contacts(q, share, state);
@@ -962,6 +996,7 @@ std::size_t Simulation::memory_bytes() const {
                       heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
                       heap_bytes(item_first_particle_) + heap_bytes(item_early_particles_) + heap_bytes(share_speed_) +
                       heap_bytes(early_run_) + heap_bytes(plan_runs_) + heap_bytes(late_zones_) + heap_bytes(late_claims_) +
+                      heap_bytes(contested_) + heap_bytes(contested_claims_) +
                       heap_bytes(thread_waits_.barrier_wait_s);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_) bytes += g.memory_bytes();

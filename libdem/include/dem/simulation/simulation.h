@@ -16,7 +16,9 @@
 // threads and with the split by measured speed (SimulationSettings::balance_threads_by_time)
 // (tests/unit/threads_determinism_test). Sums over the wall contacts (contact_totals, the groups
 // of for_each_contact_in_group) follow the split's regions: bitwise the same on 1 and 2 threads
-// by estimate, to round-off otherwise. At a neighbour rebuild the simulation may reorder the
+// by estimate, to round-off otherwise. The pair items next to each cut between two shares go to
+// whichever of their two threads comes first, so the cut follows the threads' speed within the
+// step. At a neighbour rebuild the simulation may reorder the
 // particle store into cell order (spatial sort, SimulationSettings::spatial_sort_*): hold stable
 // ids, not dense indices, across steps.
 #include <algorithm>
@@ -228,6 +230,7 @@ class Simulation {
   struct alignas(64) ThreadState {
     bool moved_too_far = false;
     double share_s = 0.0;  ///< seconds of the last pass's items and early runs
+    double work_done = 0.0;  ///< estimated cost of the pair items it ran in the last pass
     std::vector<std::uint32_t> touching_candidates;  ///< scratch of gather_pair_contacts
     std::vector<std::uint32_t> wall_indices;
     std::vector<WallPoint> wall_points;
@@ -341,6 +344,12 @@ class Simulation {
     int thread_below, thread_above;
   };
   std::vector<LateZone> late_zones_;
+  struct ItemRange {
+    std::size_t first, last;  ///< items [first, last)
+  };
+  /// By cut b (1 .. shares - 1, between shares b - 1 and b): the items either thread may take.
+  std::vector<ItemRange> contested_;
+  std::vector<std::atomic<std::uint64_t>> contested_claims_;  ///< by cut: taken from below | from above << 32
   std::vector<std::atomic<std::uint64_t>> late_claims_;  ///< by late zone: chunks taken from below | from above << 32
   std::size_t work_estimate_ = 0;  ///< the last plan's estimated cost of all pair items (walls included)
   int threads_used_ = 1;
