@@ -198,14 +198,15 @@ class Simulation {
     void clear();
     std::size_t memory_bytes() const;
   };
-  /// The forces and torques that one share of the work items puts on the particles. The items
-  /// are split into force_shares() runs, each with its own buffer, and a particle's force is the
-  /// sum of the shares: exact, as every load is on the pass's grid (force_sum_grid), so the
-  /// same whichever shares hold which loads. A share's items are the pairs of one region of the store
-  /// (cell order: one part of the bed) and the wall candidates of its particles, so its buffer
-  /// covers only the particles its items reach (a region and the cells next to it), not the
-  /// whole store. Zero between steps. On cache lines of its own, as Group: its thread writes
-  /// direct_zeroed at every item.
+  /// The forces and torques that one share of the work items puts on the particles. The items are
+  /// split into force_shares() runs, each with its own buffer, and a particle's force is the sum
+  /// of the shares: exact, as every load is on the pass's grid (force_sum_grid), so the same
+  /// whichever shares hold which loads. A share's items are the pairs of one region of the store
+  /// (cell order: one part of the bed), the contested pair items at its cuts (which either of
+  /// the two threads may take), and the wall candidates of its particles, so its buffer covers
+  /// only the particles these items reach (a region and the cells next to it), not the whole
+  /// store. Zero between
+  /// steps. On cache lines of its own, as Group: its thread writes direct_zeroed at every item.
   struct alignas(64) ForceShare {
     std::vector<Vec3> force_N, torque_N_m;  ///< of particles first_particle, first_particle + 1, ...
     std::uint32_t first_particle = 0;
