@@ -146,6 +146,43 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
   CHECK(std::filesystem::exists(dir / "particles" / "particles_000002.vtp"));
 }
 
+TEST_CASE("dem run: without the energy ledger and the time-step estimate, the rest of the outputs is unchanged",
+          "[io][run][mill]") {
+  // Those two read every step's contacts; without them the driver keeps the contact records only
+  // on the steps the statistics sample and the guards check, and the run must not notice.
+  test::TempDir full_dir("run_mill_full"), light_dir("run_mill_light");
+  const std::vector<std::string> common{"time.duration=0.002", "output.snapshot_interval=0",
+                                        "output.statistics_every_steps=7", "stability.check_every_steps=30"};
+  io::Scene full = mill(common);
+  std::vector<std::string> off = common;
+  off.push_back("output.energy_balance=false");
+  off.push_back("output.timestep_error=false");
+  io::Scene light = mill(off);
+  const json a = io::run_scene(full, {full_dir.path(), false});
+  const json b = io::run_scene(light, {light_dir.path(), false});
+
+  CHECK(a.contains("energy"));
+  CHECK(a.contains("timestep_error"));
+  CHECK_FALSE(b.contains("energy"));
+  CHECK_FALSE(b.contains("timestep_error"));
+  CHECK(b["scene"]["output"]["energy_balance"] == false);
+  bool warned = false;
+  for (const auto& w : b["warnings"]) warned = warned || w.get<std::string>().find("output.energy_balance") != std::string::npos;
+  CHECK(warned);
+  REQUIRE(a["contacts"]["samples"].get<int>() > 10);
+  CHECK(b["contacts"] == a["contacts"]);
+  CHECK(b["stirrer"] == a["stirrer"]);
+  CHECK(b["velocity_by_blade_layer"] == a["velocity_by_blade_layer"]);
+  CHECK(test::file_text(light_dir / "final_state.csv") == test::file_text(full_dir / "final_state.csv"));
+
+  const CsvData ta = read_csv(full_dir / "timeseries.csv"), tb = read_csv(light_dir / "timeseries.csv");
+  CHECK(ta.column("stirrer_work_J").size() == ta.rows.size());
+  CHECK_THROWS_AS(tb.column("stirrer_work_J"), InputError);
+  REQUIRE(tb.rows.size() == ta.rows.size());
+  CHECK(tb.column("power_W") == ta.column("power_W"));
+  CHECK(tb.column("pair_contacts") == ta.column("pair_contacts"));
+}
+
 TEST_CASE("dem run: no ball is lost or outside the pot after 0.05 s at 900 rpm", "[io][run][mill][slow]") {
   test::TempDir dir("run_900");
   io::Scene scene = mill({"stirrer.rpm=900", "time.duration=0.05", "output.snapshot_interval=0"});

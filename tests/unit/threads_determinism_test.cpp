@@ -342,6 +342,44 @@ TEST_CASE("Threads: for_each_contact after a step without records is refused, an
   CHECK(seen == sim->contact_totals().pair_contacts + sim->contact_totals().wall_contacts);
 }
 
+TEST_CASE("Threads: records kept every third step are those of a run that keeps them at every step",
+          "[simulation][threads]") {
+  // A pass without records leaves the last records' memory in place for the next pass that
+  // keeps them (as the driver does between its statistics samples): what that pass records must
+  // not depend on it.
+  struct Record {
+    ContactRef ref;
+    double overlap_m, normal_force_N;
+    Vec3 tangential_force_N;
+    bool operator==(const Record& o) const {
+      return ref.i == o.ref.i && ref.j == o.ref.j && ref.wall == o.ref.wall && ref.lever_i_m == o.ref.lever_i_m &&
+             overlap_m == o.overlap_m && normal_force_N == o.normal_force_N && tangential_force_N == o.tangential_force_N;
+    }
+  };
+  auto records = [](const Simulation& sim) {
+    std::vector<Record> out;
+    sim.for_each_contact([&](const ContactRef& ref, const ContactKinematics& k, const ContactResult& r) {
+      out.push_back({ref, k.overlap_m, r.normal_force_N, r.tangential_force_N});
+    });
+    return out;
+  };
+  auto every = mill_like_scene(2, Integrator::velocity_verlet);
+  auto some = mill_like_scene(2, Integrator::velocity_verlet);
+  std::size_t compared = 0;
+  for (int s = 1; s <= 90; ++s) {
+    some->set_keep_contact_records(s % 3 == 0);
+    every->step();
+    some->step();
+    if (s % 3 != 0) continue;
+    const std::vector<Record> a = records(*every), b = records(*some);
+    REQUIRE(a.size() > 500);
+    CHECK(a == b);
+    compared += a.size();
+  }
+  CHECK(every->neighbours().rebuild_count() > 1);  // the items changed under the kept records
+  CHECK(compared > 15000);
+}
+
 TEST_CASE("Threads: the waits at the force pass's barrier are accounted per thread", "[simulation][threads]") {
   // Per pass, each thread waits for the slowest one: its wait is the slowest thread's items and
   // early sums less its own, so the waits are never negative, and together never longer than

@@ -63,26 +63,33 @@ void TimestepErrorEstimate::observe(const Simulation& sim) {
   const std::size_t groups = sim.contact_group_count();
   group_candidates_.assign(groups * interactions, std::nullopt);
   for_each_part_on_threads(groups, sim.threads_used(), [&](std::size_t g) {
-    std::optional<Candidate>* best = group_candidates_.data() + g * interactions;
+    // A group holds the contacts of one interaction. Its best in locals, the candidate made once.
+    const int interaction = sim.contact_group_interaction(g);
+    const bool linear = table.spec(interaction).normal.model == NormalModel::linear;
+    double best_key = std::numeric_limits<double>::infinity();
+    ContactRef best_ref{};
+    double best_speed = 0.0, best_mass = 0.0, best_radius = 0.0;
     sim.for_each_contact_in_group(g, [&](const ContactRef& ref, const ContactKinematics& k, const ContactResult&) {
       const double v = k.overlap_rate_m_per_s;
       if (!(v > 0.0)) return;
-      const int partner = ref.wall == ContactRef::no_wall ? p.material[ref.j] : sim.walls()[ref.wall]->material();
-      const int interaction = table.index(p.material[ref.i], partner);
       const double m = k.effective_mass_kg;
-      const double key =
-          table.spec(interaction).normal.model == NormalModel::linear ? m : m * m / (k.effective_radius_m * v);
-      std::optional<Candidate>& c = best[interaction];
-      if (c && c->key <= key) return;
-      FastestImpact f;
-      f.interaction = interaction;
-      f.kind = contact_kind(p, ref);
-      f.time_s = sim.force_time_s();
-      f.approach_speed_m_per_s = v;
-      f.effective_mass_kg = m;
-      f.effective_radius_m = k.effective_radius_m;
-      c = Candidate{key, f};
+      const double key = linear ? m : m * m / (k.effective_radius_m * v);
+      if (!(key < best_key)) return;
+      best_key = key;
+      best_ref = ref;
+      best_speed = v;
+      best_mass = m;
+      best_radius = k.effective_radius_m;
     });
+    if (best_key == std::numeric_limits<double>::infinity()) return;
+    FastestImpact f;
+    f.interaction = interaction;
+    f.kind = contact_kind(p, best_ref);
+    f.time_s = sim.force_time_s();
+    f.approach_speed_m_per_s = best_speed;
+    f.effective_mass_kg = best_mass;
+    f.effective_radius_m = best_radius;
+    group_candidates_[g * interactions + interaction] = Candidate{best_key, f};
   });
   for (std::size_t g = 0; g < groups; ++g)
     for (std::size_t i = 0; i < interactions; ++i) {

@@ -287,6 +287,8 @@ struct Builder {
     OutputSettings& o = scene.output;
     o.final_state = r.boolean("final_state", true);
     o.collisions = r.boolean("collisions", false);
+    o.energy_balance = r.boolean("energy_balance", true);
+    o.timestep_error = r.boolean("timestep_error", true);
     o.timeseries_interval_s = r.positive("timeseries_interval", scene.duration_s / 200.0);
     o.snapshot_interval_s = r.positive("snapshot_interval", 0.0, true);
     o.statistics_start_s = r.positive("statistics_start", 0.5 * scene.duration_s, true);

@@ -158,13 +158,13 @@ json run_scene(Scene& scene, const RunOptions& options) {
 
   std::vector<std::string> columns{"time_s", "torque_N_m", "power_W"};
   for (std::size_t b = 0; b < blades; ++b) columns.push_back(fmt::format("power_blade{}_W", b));
-  for (const char* c : {"kinetic_energy_J", "elastic_energy_J", "pair_contacts", "wall_contacts", "stirrer_work_J",
-                        "gravity_work_J", "normal_damping_J", "tangential_damping_J", "friction_J", "closure_error_J"})
-    columns.push_back(c);
+  for (const char* c : {"kinetic_energy_J", "elastic_energy_J", "pair_contacts", "wall_contacts"}) columns.push_back(c);
+  if (out.energy_balance)
+    for (const char* c : {"stirrer_work_J", "gravity_work_J", "normal_damping_J", "tangential_damping_J", "friction_J",
+                          "closure_error_J"})
+      columns.push_back(c);
   CsvTable timeseries(dir / "timeseries.csv", columns);
 
-  // The ledger reads every step's contacts.
-  sim.set_keep_contact_records(true);
   EnergyLedger ledger;
   TimestepErrorEstimate timestep_error;
   const SampleSchedule statistics_schedule{static_cast<std::uint64_t>(out.statistics_every_steps),
@@ -197,6 +197,19 @@ json run_scene(Scene& scene, const RunOptions& options) {
   json warnings = json::array();
   for (const std::string& w : scene.stability.warnings) warnings.push_back(w);
   RunGuards guards(scene.stability.settings.guards);
+  if (!out.energy_balance)
+    warnings.push_back("output.energy_balance = false: no energy ledger, and the run guards do not check for energy "
+                       "that appears with no input");
+  // The ledger, the time-step error estimate and the collision log read the contacts of every
+  // step; the statistics and the guards those of the steps they sample. Without the first three,
+  // the other steps keep no records and run as the bare step does (docs/performance.md).
+  const bool records_every_step = out.energy_balance || out.timestep_error || out.collisions;
+  // Whether the step that comes next keeps them (its step_count(), and whether it is the last):
+  // at every multiple of the statistics' cadence, before their window too, a superset of the
+  // steps they sample whatever the round-off of the window's bound.
+  auto records_needed = [&](std::uint64_t step_count, bool last_step) {
+    return records_every_step || guards.due(step_count, last_step) || step_count % statistics_schedule.every_steps == 0;
+  };
 
   ProgressLine progress(scene.duration_s);
   const auto wall_start = std::chrono::steady_clock::now();
@@ -290,11 +303,12 @@ json run_scene(Scene& scene, const RunOptions& options) {
 
   try {
     for (std::uint64_t step = 1; step <= total_steps; ++step) {
+      sim.set_keep_contact_records(records_needed(sim.step_count() + 1, step == total_steps));
       sim.step();
-      ledger.observe(sim);
+      if (out.energy_balance) ledger.observe(sim);
       guards.check(sim, ledger, step == total_steps);
       statistics.observe(sim);
-      timestep_error.observe(sim);
+      if (out.timestep_error) timestep_error.observe(sim);
       if (layers) layers->observe(sim);
       if (collisions) {
         collisions->observe(sim);
@@ -324,9 +338,12 @@ json run_scene(Scene& scene, const RunOptions& options) {
         row.push_back(power);
         for (double pw : row_power) row.push_back(pw / row_steps);
         for (double v : {sim.kinetic_energy_J(), totals.elastic_energy_J, double(totals.pair_contacts),
-                         double(totals.wall_contacts), e.stirrer_work_J, e.gravity_work_J, e.normal_damping_J,
-                         e.tangential_damping_J, e.friction_J, e.closure_error_J()})
+                         double(totals.wall_contacts)})
           row.push_back(v);
+        if (out.energy_balance)
+          for (double v : {e.stirrer_work_J, e.gravity_work_J, e.normal_damping_J, e.tangential_damping_J, e.friction_J,
+                           e.closure_error_J()})
+            row.push_back(v);
         timeseries.append(row);
         row_torque = 0.0;
         std::fill(row_power.begin(), row_power.end(), 0.0);

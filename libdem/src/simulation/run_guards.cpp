@@ -84,7 +84,7 @@ void throw_energy_growth(const Simulation& sim, const EnergyBalance& b, double m
 }
 
 void RunGuards::check(const Simulation& sim, const EnergyLedger& ledger, bool last_step) {
-  if (!last_step && sim.step_count() != 1 && sim.step_count() % settings_.every_steps != 0) return;
+  if (!due(sim.step_count(), last_step)) return;
   check_containment(sim);  // first: a lost or non-finite ball is the more specific diagnosis
   check_overlaps(sim, settings_.max_overlap_fraction);
   if (std::isfinite(settings_.max_speed_m_per_s)) check_speeds(sim, settings_.max_speed_m_per_s);

@@ -543,10 +543,14 @@ void Simulation::compute_forces(ThenMove then) {
     g.batch.set_relative_rotation(interactions_.law(static_cast<int>(interaction)).fields_used().relative_rotation);
     g.batch.set_time_step_s(settings_.time_step_s);
   };
-  groups_.resize(records_kept_ ? items_.size() * interactions : 0);
-  for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
-    prepare(groups_[gi], gi % interactions);
-    groups_[gi].restart();
+  // A pass without records leaves the groups as they are (never read: require_contact_records),
+  // so that a caller who reads the records every few steps does not allocate them anew each time.
+  if (records_kept_) {
+    groups_.resize(items_.size() * interactions);
+    for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
+      prepare(groups_[gi], gi % interactions);
+      groups_[gi].restart();
+    }
   }
   has_torque_ = false;
   for (std::size_t g = 0; g < interactions; ++g) has_torque_ = has_torque_ || interactions_.law(int(g)).produces_torque();
@@ -564,8 +568,9 @@ void Simulation::compute_forces(ThenMove then) {
     s.moved_too_far = false;
     s.share_s = 0.0;
     s.work_done = 0.0;
-    s.scratch.resize(records_kept_ ? 0 : interactions);
-    for (std::size_t g = 0; g < s.scratch.size(); ++g) {
+    if (records_kept_) continue;  // the scratch groups too are kept for the next pass without records
+    s.scratch.resize(interactions);
+    for (std::size_t g = 0; g < interactions; ++g) {
       prepare(s.scratch[g], g);
       s.scratch[g].clear();
     }

@@ -10,11 +10,12 @@
 // --split-at S    also time steps 1..S and S+1..N apart (the dense phase of a mill run from 0.1 s)
 // --state FILE    start the media from a final_state.csv (by id; time still starts at 0)
 // --write-state F write the media's final state (final_state.csv format)
-// --driver DIR    run the whole `dem run` driver (every observer and output, into DIR) instead of
-//                 bare Simulation::step() calls
+// --driver DIR    run the whole `dem run` driver (the scene's observers and outputs, into DIR;
+//                 --set output.energy_balance=false etc. turn them off) instead of bare
+//                 Simulation::step() calls
 // --contact-records  keep every step's contact records (SimulationSettings::keep_contact_records;
-//                 the driver always does, for its energy ledger); without it the bare steps keep
-//                 none, as nothing reads them
+//                 the driver does when an observer reads every step's contacts, its energy
+//                 ledger by default); without it the bare steps keep none, as nothing reads them
 // --balance-by-time  split the force pass by the threads' measured speed
 //                 (SimulationSettings::balance_threads_by_time; the same trajectory, the wall
 //                 contacts' totals to round-off)

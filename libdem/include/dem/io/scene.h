@@ -16,6 +16,12 @@ namespace dem::io {
 struct OutputSettings {
   bool final_state = true;
   bool collisions = false;
+  /// The energy ledger (summary.json's energy, the time series' energy columns, the run guard's
+  /// energy check) and the run's time-step error estimate: each reads every contact of every
+  /// step. Without them and without collisions the driver keeps the contact records only on the
+  /// steps that sample statistics or check the guards (docs/performance.md, "Fourteenth session").
+  bool energy_balance = true;
+  bool timestep_error = true;
   double timeseries_interval_s = 0.0;  ///< 0: every 1/200 of the duration
   double snapshot_interval_s = 0.0;    ///< 0: no snapshots
   double statistics_start_s = 0.0;     ///< contact statistics and mean power from this time on

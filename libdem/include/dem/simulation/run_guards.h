@@ -45,6 +45,11 @@ class RunGuards {
   /// energy one step before the explicit schemes book the work that compressed it, which at the
   /// first impact of a run at rest is briefly all the energy there is.
   void check(const Simulation& simulation, const EnergyLedger& ledger, bool last_step);
+  /// Whether check() checks after step `step` (counted from 1): the contact records must be kept
+  /// for that step (SimulationSettings::keep_contact_records).
+  bool due(std::uint64_t step, bool last_step) const {
+    return last_step || step == 1 || step % settings_.every_steps == 0;
+  }
 
  private:
   RunGuardSettings settings_;

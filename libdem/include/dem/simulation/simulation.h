@@ -67,7 +67,9 @@ struct SimulationSettings {
   /// each) for for_each_contact. With false, each thread evaluates its contacts in one scratch
   /// batch reused work item after work item, so they are never written back to memory, and only
   /// contact_totals() remains: for runs that read no per-contact data (docs/performance.md, "Contact
-  /// records").
+  /// records"). Records are a choice per force evaluation: a pass without them keeps the memory
+  /// of the last records for the next pass that keeps them (a caller that reads them every few
+  /// steps, as the driver's contact statistics, does not allocate them anew each time).
   bool keep_contact_records = true;
 };
 
@@ -141,6 +143,10 @@ class Simulation {
   std::size_t contact_group_count() const {
     require_contact_records();
     return groups_.size();
+  }
+  /// The interaction (InteractionTable index) of every contact of a group.
+  int contact_group_interaction(std::size_t group) const {
+    return static_cast<int>(group % interactions_.size());
   }
   template <class F>
   void for_each_contact_in_group(std::size_t group, F&& f) const {
