@@ -3,7 +3,7 @@
 
     liggghts_compare.py BUILD_DIR [--work DIR] [--steps N] [--reps R] [--state FILE]
                         [--settle-steps S] [--skin M] [--full] [--paired P] [--balance-by-time]
-                        [--in-run R] [--json OUT.json]
+                        [--in-run R] [--driver] [--json OUT.json]
 
 Both codes run the same scene (../shared/bench/liggghts/in.mill.liggghts and
 tests/bench/mill_liggghts_law.json: Hertz-Mindlin, restitution 0.051, dt 2e-6 s, skin 0.6 mm) from the
@@ -34,6 +34,12 @@ steps on 1 and 2 threads in turn, each run's median of the pairs' ratios, beside
 gain from the second core at the same moments (a compute and a memory kernel) and the time a
 cache line takes between the cores. The separate runs of the table compare machine phases as
 much as thread counts; LIGGGHTS has no such in-run measurement.
+
+--driver also runs libdem's whole `dem run` loop (dem_mill_bench --driver) with the study's law,
+with every output and without the energy ledger and the time-step error estimate
+(output.energy_balance = false, output.timestep_error = false), beside LIGGGHTS with its time
+series of torque, power, contacts and kinetic energy every 500 steps (the deck's stats = 1); the
+driver's rows are compared with that LIGGGHTS run.
 
 --full also runs the whole case from the lattice (100,000 steps, 0.2 s) once per code and core
 count and reports the whole-run rate and that of its second half (0.1-0.2 s, the dense phase).
@@ -103,14 +109,15 @@ def write_data_file(lattice_data, state_csv, out_path):
     pathlib.Path(out_path).write_text("\n".join(out) + "\n")
 
 
-def liggghts_cmd(cores, steps, datafile, skin):
+def liggghts_cmd(cores, steps, datafile, skin, stats=False):
     base = ["liggghts", "-in", "in.mill.liggghts", "-var", "rpm", "300", "-var", "nsteps", str(steps),
-            "-var", "stats", "0", "-var", "datafile", datafile, "-var", "skin", repr(skin), "-log", "none"]
+            "-var", "stats", "1" if stats else "0", "-var", "datafile", datafile, "-var", "skin", repr(skin),
+            "-log", "none"]
     return base if cores == 1 else ["mpirun", "--allow-run-as-root", "-np", str(cores)] + base
 
 
-def start_liggghts(work, cores, steps, datafile, skin, core=None):
-    return start(liggghts_cmd(cores, steps, datafile, skin), work, dict(os.environ, OMP_NUM_THREADS="1"), core)
+def start_liggghts(work, cores, steps, datafile, skin, core=None, stats=False):
+    return start(liggghts_cmd(cores, steps, datafile, skin, stats), work, dict(os.environ, OMP_NUM_THREADS="1"), core)
 
 
 def loop_time_s(out):
@@ -120,8 +127,8 @@ def loop_time_s(out):
     return float(m.group(1))
 
 
-def time_liggghts(work, cores, steps, datafile, skin):
-    out = finish(start_liggghts(work, cores, steps, datafile, skin))
+def time_liggghts(work, cores, steps, datafile, skin, stats=False):
+    out = finish(start_liggghts(work, cores, steps, datafile, skin, stats=stats))
     return loop_time_s(out), out
 
 
@@ -205,6 +212,9 @@ def main():
                     help="also libdem on 2 cores with the force pass split by the threads' measured speed")
     ap.add_argument("--in-run", type=int, default=0, metavar="R",
                     help="also R runs per law of libdem's 2-thread speed-up within one run (blocks of 100 steps)")
+    ap.add_argument("--driver", action="store_true",
+                    help="also libdem's whole dem run loop, with every output and without the ledger and the "
+                         "time-step estimate, beside LIGGGHTS with its time series")
     ap.add_argument("--paired", type=int, default=0, metavar="P",
                     help="also P pairs of one-core runs of LIGGGHTS and libdem at the same time, one per core")
     args = ap.parse_args()
@@ -234,17 +244,28 @@ def main():
     if args.balance_by_time:
         cases += [("libdem, LIGGGHTS' law, split by speed", "mindlin+balance", 2),
                   ("libdem, study's law, split by speed", "study+balance", 2)]
+    driver_extra = {"driver": ["--driver", str(work / "driver_out")],
+                    "driver_light": ["--driver", str(work / "driver_out"), "--set", "output.energy_balance=false",
+                                     "--set", "output.timestep_error=false"]}
+    if args.driver:
+        cases += [("LIGGGHTS 3.8, with its time series", "liggghts+stats", 1),
+                  ("LIGGGHTS 3.8, with its time series", "liggghts+stats", 2),
+                  ("libdem's driver, study's law, every output", "study+driver", 1),
+                  ("libdem's driver, study's law, every output", "study+driver", 2),
+                  ("libdem's driver, study's law, no ledger nor estimate", "study+driver_light", 1),
+                  ("libdem's driver, study's law, no ledger nor estimate", "study+driver_light", 2)]
     times = {(c[1], c[2]): [] for c in cases}
     details = {}
     for rep in range(args.reps):
         order = cases[rep % len(cases):] + cases[: rep % len(cases)]
         for name, code, cores in order:
-            if code == "liggghts":
-                t, _ = time_liggghts(work, cores, args.steps, "dense.data", args.skin)
+            law, _, variant = code.partition("+")
+            if law == "liggghts":
+                t, _ = time_liggghts(work, cores, args.steps, "dense.data", args.skin, stats=variant == "stats")
             else:
-                law, _, balance = code.partition("+")
+                extra = ["--balance-by-time"] if variant == "balance" else driver_extra.get(variant, [])
                 t, details[(code, cores)] = time_libdem(build, mindlin if law == "mindlin" else study, cores, args.steps,
-                                                        args.skin, state, ["--balance-by-time"] if balance else [])
+                                                        args.skin, state, extra)
             times[(code, cores)].append(t)
             print(f"rep {rep + 1}: {name}, {cores} core(s): {1e3 * t / args.steps:.3f} ms/step", flush=True)
 
@@ -255,8 +276,11 @@ def main():
     print("|---|---|---|---|---|---|---|")
     for name, code, cores in cases:
         t = med[(code, cores)] / args.steps
-        ratio = med[("liggghts", cores)] / med[(code, cores)]
-        speedup = med[(code.partition("+")[0], 1)] / med[(code, 2)] if cores == 2 else None
+        # The driver's rows against LIGGGHTS with its own outputs.
+        reference = "liggghts+stats" if "driver" in code or code == "liggghts+stats" else "liggghts"
+        ratio = med[(reference, cores)] / med[(code, cores)]
+        one_core = code if "driver" in code or "stats" in code else code.partition("+")[0]
+        speedup = med[(one_core, 1)] / med[(code, 2)] if cores == 2 else None
         row = {"code": name, "law": code, "cores": cores, "ms_per_step": 1e3 * t,
                "ns_per_particle_step_per_core": 1e9 * t * cores / PARTICLES, "particle_steps_per_s": PARTICLES / t,
                "ratio_vs_liggghts": ratio, "speedup_2_cores": speedup, "samples_s": times[(code, cores)]}
@@ -294,6 +318,8 @@ def main():
     if args.full:
         print("\nwhole case from the lattice, 100,000 steps (0.2 s), one run each")
         for name, code, cores in cases:
+            if "driver" in code or "stats" in code:
+                continue  # the whole runs are the bare steps'
             if code == "liggghts":
                 t, out = time_liggghts(work, cores, 100000, "mill.data", args.skin)
                 cpu = [float(m.group(2)) for m in re.finditer(r"^\s*(50000|100000)\s+\S+\s+\S+\s+(\S+)", out, re.M)]
