@@ -17,6 +17,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -340,6 +341,29 @@ TEST_CASE("Threads: for_each_contact after a step without records is refused, an
   std::size_t seen = 0;
   sim->for_each_contact([&](const ContactRef&, const ContactKinematics&, const ContactResult&) { ++seen; });
   CHECK(seen == sim->contact_totals().pair_contacts + sim->contact_totals().wall_contacts);
+}
+
+TEST_CASE("Threads: the contact groups on the threads are each visited once, all of them", "[simulation][threads]") {
+  // for_each_contact_group_on_threads hands each thread the groups of the items it evaluated,
+  // the contested items at the cut included (whichever thread took them).
+  for (bool by_time : {false, true}) {
+    auto sim = mill_like_scene(2, Integrator::velocity_verlet, true, by_time);
+    for (int s = 0; s < 30; ++s) sim->step();
+    REQUIRE(sim->threads_used() == 2);
+    const std::size_t groups = sim->contact_group_count();
+    std::vector<std::atomic<int>> visits(groups);
+    std::atomic<std::size_t> contacts{0};
+    sim->for_each_contact_group_on_threads([&](std::size_t g) {
+      ++visits[g];
+      std::size_t n = 0;
+      sim->for_each_contact_in_group(g, [&](const ContactRef&, const ContactKinematics&, const ContactResult&) { ++n; });
+      contacts += n;
+    });
+    std::size_t once = 0;
+    for (const auto& v : visits) once += v == 1;
+    CHECK(once == groups);
+    CHECK(contacts == sim->contact_totals().pair_contacts + sim->contact_totals().wall_contacts);
+  }
 }
 
 TEST_CASE("Threads: records kept every third step are those of a run that keeps them at every step",

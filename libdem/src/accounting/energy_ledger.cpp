@@ -112,7 +112,7 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   // (Reference mill, 10 ms, closure error in % of the stirrer work: with the law's velocities
   // 7.3 velocity Verlet, 12.8 forward Euler; so 1.1 and 6.2; whole runs in docs/stirred-mill.md.)
   contact_sums_.assign(sim.contact_group_count(), ContactSums{});
-  for_each_part_on_threads(contact_sums_.size(), threads, [&](std::size_t group) {
+  sim.for_each_contact_group_on_threads([&](std::size_t group) {
     ContactSums& s = contact_sums_[group];
     sim.for_each_contact_in_group(group, [&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& r) {
       Vec3 dv_i = Vec3::Zero(), dw_i = Vec3::Zero(), dv_j = Vec3::Zero(), dw_j = Vec3::Zero();

@@ -6,7 +6,6 @@
 #include "dem/contact/contact_law_registry.h"
 #include "dem/contact/hertz_impact.h"
 #include "dem/core/error.h"
-#include "dem/core/parts_on_threads.h"
 
 namespace dem {
 
@@ -62,7 +61,7 @@ void TimestepErrorEstimate::observe(const Simulation& sim) {
   // order wins, as in one loop, on any number of threads.
   const std::size_t groups = sim.contact_group_count();
   group_candidates_.assign(groups * interactions, std::nullopt);
-  for_each_part_on_threads(groups, sim.threads_used(), [&](std::size_t g) {
+  sim.for_each_contact_group_on_threads([&](std::size_t g) {
     // A group holds the contacts of one interaction. Its best in locals, the candidate made once.
     const int interaction = sim.contact_group_interaction(g);
     const bool linear = table.spec(interaction).normal.model == NormalModel::linear;

@@ -576,6 +576,7 @@ void Simulation::compute_forces(ThenMove then) {
     }
   }
   item_totals_.assign(items_.size(), ContactTotals{});
+  item_thread_.assign(items_.size(), 0);
   choose_sum_grids();
   for (ForceShare& share : shares_) {
     share.largest_force_N = share.largest_torque_N_m = 0.0;
@@ -601,6 +602,7 @@ void Simulation::compute_forces(ThenMove then) {
         zero_direct_loads(share, std::size_t{pair_item_reach_[q].last} + 1);
         (this->*gather_pairs)(q, share, state);
         evaluate_item(q, share, state);
+        item_thread_[q] = static_cast<std::uint32_t>(t);
         state.work_done += double(item_cost_[q]);
       };
       const std::size_t own_first = s > 0 ? contested_[s].last : 0;
@@ -618,6 +620,7 @@ void Simulation::compute_forces(ThenMove then) {
       for (std::size_t q = wall_item_split_[s]; q < wall_item_split_[s + 1]; ++q) {
         gather_wall_contacts(q, share, state);
         evaluate_item(q, share, state);
+        item_thread_[q] = static_cast<std::uint32_t>(t);
       }
     }
     // The particles of the thread's regions that no other thread's share reaches, summed and
@@ -644,6 +647,7 @@ void Simulation::compute_forces(ThenMove then) {
     account_waits(std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count());
   }
   if (timed) update_share_speeds();
+  if (records_kept_) list_items_by_thread(threads);
   follow_largest_loads();
   if (failed)  // the buffers must be zero for the next step
     for (ForceShare& share : shares_) {
@@ -831,6 +835,15 @@ void Simulation::gather_wall_contacts(std::size_t item, ForceShare& share, Threa
   }
 }
 
+void Simulation::list_items_by_thread(int threads) {
+  thread_items_start_.assign(threads + 1, 0);
+  for (std::uint32_t t : item_thread_) ++thread_items_start_[t + 1];
+  for (int t = 0; t < threads; ++t) thread_items_start_[t + 1] += thread_items_start_[t];
+  items_by_thread_.resize(item_thread_.size());
+  std::vector<std::size_t> next(thread_items_start_.begin(), thread_items_start_.end() - 1);
+  for (std::size_t q = 0; q < item_thread_.size(); ++q) items_by_thread_[next[item_thread_[q]]++] = static_cast<std::uint32_t>(q);
+}
+
 void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState& state) {
   Group* groups = item_groups(item, state);
   ContactTotals& tally = item_totals_[item];
@@ -1001,7 +1014,8 @@ std::size_t Simulation::memory_bytes() const {
                       heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
                       heap_bytes(item_first_particle_) + heap_bytes(item_early_particles_) + heap_bytes(share_speed_) +
                       heap_bytes(early_run_) + heap_bytes(plan_runs_) + heap_bytes(late_zones_) + heap_bytes(late_claims_) +
-                      heap_bytes(contested_) + heap_bytes(contested_claims_) +
+                      heap_bytes(contested_) + heap_bytes(contested_claims_) + heap_bytes(item_thread_) +
+                      heap_bytes(items_by_thread_) + heap_bytes(thread_items_start_) +
                       heap_bytes(thread_waits_.barrier_wait_s);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_) bytes += g.memory_bytes();

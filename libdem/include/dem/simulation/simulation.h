@@ -148,6 +148,30 @@ class Simulation {
   int contact_group_interaction(std::size_t group) const {
     return static_cast<int>(group % interactions_.size());
   }
+  /// Calls part(group) once for every group, on the last force pass's threads (OpenMP), each
+  /// group on the thread that evaluated its contacts, whose core still holds much of its
+  /// records: for observers that keep a result per group and add them in group order (the same
+  /// on any number of threads). part may write only what belongs to its group. (The driver
+  /// with every output on two threads took 1.09 times as long with the groups split evenly by
+  /// count, 1.3 times with them handed out in turn; docs/performance.md, "Fourteenth session".)
+  template <class Part>
+  void for_each_contact_group_on_threads(Part&& part) const {
+    require_contact_records();
+    const std::size_t interactions = interactions_.size();
+    const int threads = static_cast<int>(thread_items_start_.size()) - 1;
+    auto run = [&](int t) {
+      for (std::size_t k = thread_items_start_[t]; k < thread_items_start_[t + 1]; ++k)
+        for (std::size_t g = 0; g < interactions; ++g) part(group_index(items_by_thread_[k], static_cast<int>(g)));
+    };
+    if (threads <= 1) {
+      for (std::size_t g = 0; g < groups_.size(); ++g) part(g);
+      return;
+    }
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+#endif
+    for (int t = 0; t < threads; ++t) run(t);
+  }
   template <class F>
   void for_each_contact_in_group(std::size_t group, F&& f) const {
     const Group& g = groups_[group];
@@ -294,6 +318,8 @@ class Simulation {
   /// Runs the laws on the item's groups, writes the histories back, adds the loads and tallies
   /// the item's totals.
   void evaluate_item(std::size_t item, ForceShare& share, ThreadState& state);
+  /// items_by_thread_ and thread_items_start_ from item_thread_ (for_each_contact_group_on_threads).
+  void list_items_by_thread(int threads);
   void require_contact_records() const;
   /// Adds the forces and torques of a group's evaluated contacts to a share's buffer (or, for
   /// its direct particles, to the store).
@@ -332,6 +358,11 @@ class Simulation {
   std::size_t pair_item_reach_rebuild_ = ~std::size_t{0};
   std::vector<std::size_t> item_split_;      ///< share s has items_[item_split_[s], item_split_[s + 1]) ...
   std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of its region here
+  std::vector<std::uint32_t> item_thread_;     ///< the thread that evaluated each item in the last pass
+  /// The items by that thread, in the order of items_: thread t's are
+  /// items_by_thread_[thread_items_start_[t] .. thread_items_start_[t + 1]).
+  std::vector<std::uint32_t> items_by_thread_;
+  std::vector<std::size_t> thread_items_start_;
   std::vector<std::size_t> region_start_;     ///< share s's region: particles [region_start_[s], region_start_[s + 1])
   std::vector<std::size_t> item_cost_;          ///< of the last plan, by pair item (its candidates, contacts, wall candidates)
   /// With balance_threads_by_time, by share: estimated work per second of the thread that ran
