@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <memory>
+#include <random>
 
 #include "dem/accounting/contact_statistics.h"
 #include "dem/accounting/layer_velocity_profile.h"
@@ -197,6 +198,37 @@ TEST_CASE("Layer velocity: a ball turning with a blade about a shifted, tilted a
   CHECK(layer.mean_m_per_s.circumferential == Approx(2 * M_PI * radius_from_axis).epsilon(1e-12));
   CHECK(layer.mean_m_per_s.radial == Approx(0.0).margin(1e-15));
   CHECK(layer.mean_m_per_s.axial == Approx(0.0).margin(1e-15));
+}
+
+TEST_CASE("Histogram: every value lands in the bin of the binary search, on even and uneven edges",
+          "[accounting][statistics]") {
+  // The histogram guesses the bin from the spacing of its edges; the reference is bin_index's
+  // binary search. Values at the edges, one ulp either side, and spread over the range.
+  const std::vector<std::vector<double>> edge_sets{log_edges(1e-5, 1e2, 70), linear_edges(0.0, 1.0, 50),
+                                                   linear_edges(-3.0, 7.0, 1), {0.0, 0.1, 0.5, 0.51, 3.0, 10.0}};
+  std::mt19937 rng(3);
+  for (const std::vector<double>& edges : edge_sets) {
+    std::vector<double> xs{edges.front() - 1.0, edges.back() + 1.0, std::nan("")};
+    for (double e : edges)
+      for (double x : {e, std::nextafter(e, -INFINITY), std::nextafter(e, INFINITY)}) xs.push_back(x);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const bool logarithmic = edges.front() > 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      const double t = u(rng);
+      xs.push_back(logarithmic ? edges.front() * std::pow(edges.back() / edges.front(), t)
+                               : edges.front() + t * (edges.back() - edges.front()));
+    }
+    Histogram h("test", edges);
+    std::vector<std::uint64_t> expected(edges.size() - 1, 0);
+    std::uint64_t outside = 0;
+    for (double x : xs) {
+      h.add(x);
+      if (const auto b = bin_index(edges, x)) ++expected[*b];
+      else ++outside;
+    }
+    CHECK(h.counts() == expected);
+    CHECK(h.underflow() + h.overflow() == outside);
+  }
 }
 
 TEST_CASE("Histogram: bins, edges and bad input", "[accounting][statistics]") {

@@ -58,18 +58,49 @@ void validate_edges(const std::string& name, const std::vector<double>& edges) {
 
 Histogram::Histogram(std::string name, std::vector<double> edges) : name_(std::move(name)), edges_(std::move(edges)) {
   validate_edges(name_, edges_);
-  counts_.assign(edges_.size() - 1, 0);
-  sums_.assign(edges_.size() - 1, 0.0);
+  const std::size_t bins = edges_.size() - 1;
+  counts_.assign(bins, 0);
+  sums_.assign(bins, 0.0);
+  // Even spacing within 1% of a bin: the guess is then off by at most one bin.
+  auto even = [&](auto&& coordinate) {
+    const double first = coordinate(edges_.front()), width = (coordinate(edges_.back()) - first) / double(bins);
+    for (std::size_t b = 0; b <= bins; ++b)
+      if (!(std::abs(coordinate(edges_[b]) - (first + width * double(b))) <= 0.01 * width)) return false;
+    bins_per_unit_ = 1.0 / width;
+    return true;
+  };
+  const double lower = edges_.front();
+  if (even([](double e) { return e; }))
+    spacing_ = Spacing::linear;
+  else if (lower > 0.0 && even([lower](double e) { return std::log(e / lower); }))
+    spacing_ = Spacing::logarithmic;
+}
+
+std::size_t Histogram::bin_inside(double x) const {
+  if (spacing_ == Spacing::uneven) return *bin_index(edges_, x);  // binary search
+  const double guess = (spacing_ == Spacing::linear ? x - edges_.front() : std::log(x / edges_.front())) * bins_per_unit_;
+  const std::size_t last = edges_.size() - 2;
+  std::size_t b = std::min(static_cast<std::size_t>(std::max(guess, 0.0)), last);
+  while (b > 0 && x < edges_[b]) --b;
+  while (b < last && x >= edges_[b + 1]) ++b;
+  return b;
 }
 
 void Histogram::add(double x, double value) {
-  const std::optional<std::size_t> bin = bin_index(edges_, x);
-  if (!bin) {
-    ++(x > edges_.back() ? overflow_ : underflow_);
+  // Binary search over the 71 edges of the contact statistics' histograms took 3% of the
+  // driver's samples in a run without the energy ledger, and an optional bin returned through
+  // memory stalled on every value outside the edges (docs/performance.md, "Fourteenth session").
+  if (!(x >= edges_.front())) {
+    ++underflow_;
     return;
   }
-  ++counts_[*bin];
-  sums_[*bin] += value;
+  if (x > edges_.back()) {
+    ++overflow_;
+    return;
+  }
+  const std::size_t bin = bin_inside(x);
+  ++counts_[bin];
+  sums_[bin] += value;
 }
 
 void Histogram::clear() {

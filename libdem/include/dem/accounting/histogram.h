@@ -44,8 +44,15 @@ class Histogram {
   std::uint64_t total() const;
 
  private:
+  /// bin_index(edges_, x) of an x within the edges, from a first guess when they are about
+  /// evenly spaced in x or in log x (the contact statistics' edges), corrected against them:
+  /// the same bin, in O(1).
+  std::size_t bin_inside(double x) const;
+
   std::string name_;
   std::vector<double> edges_;
+  enum class Spacing { uneven, linear, logarithmic } spacing_ = Spacing::uneven;
+  double bins_per_unit_ = 0.0;  ///< per unit of x - edges.front(), or of log(x / edges.front())
   std::vector<std::uint64_t> counts_;
   std::vector<double> sums_;
   std::uint64_t underflow_ = 0, overflow_ = 0;
