@@ -31,8 +31,9 @@ double relative(double error_J, double reference_J) { return error_J == 0.0 ? 0.
 
 // The sample's sums run on the threads of the last force pass, in parts fixed by the store and
 // the contact groups, not by the threads: blocks of this many particles, each summed in index
-// order, and the contact groups, then the parts' sums in order (for_each_part_on_threads). So
-// the ledger is the same on any number of threads.
+// order (for_each_part_on_threads), and the contact groups (each on the thread that evaluated
+// it, Simulation::for_each_contact_group_on_threads), then the parts' sums in order. So the
+// ledger is the same on any number of threads.
 constexpr std::size_t particles_per_block = 1024;
 }  // namespace
 

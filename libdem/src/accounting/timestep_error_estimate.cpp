@@ -56,11 +56,11 @@ void TimestepErrorEstimate::observe(const Simulation& sim) {
   const std::size_t interactions = table.size();
   if (candidates_.size() != interactions) candidates_.resize(interactions);
   const ParticleStore& p = sim.particles();
-  // Each contact group's best candidate per interaction on the step's threads, then the groups'
-  // in group order: a candidate replaces only a larger key, so the first smallest in contact
-  // order wins, as in one loop, on any number of threads.
+  // Each contact group's best candidate on the step's threads, then the groups' in group order:
+  // a candidate replaces only a larger key, so the first smallest in contact order wins, as in
+  // one loop, on any number of threads.
   const std::size_t groups = sim.contact_group_count();
-  group_candidates_.assign(groups * interactions, std::nullopt);
+  group_candidates_.assign(groups, std::nullopt);
   sim.for_each_contact_group_on_threads([&](std::size_t g) {
     // A group holds the contacts of one interaction. Its best in locals, the candidate made once.
     const int interaction = sim.contact_group_interaction(g);
@@ -88,13 +88,13 @@ void TimestepErrorEstimate::observe(const Simulation& sim) {
     f.approach_speed_m_per_s = best_speed;
     f.effective_mass_kg = best_mass;
     f.effective_radius_m = best_radius;
-    group_candidates_[g * interactions + interaction] = Candidate{best_key, f};
+    group_candidates_[g] = Candidate{best_key, f};
   });
-  for (std::size_t g = 0; g < groups; ++g)
-    for (std::size_t i = 0; i < interactions; ++i) {
-      const std::optional<Candidate>& c = group_candidates_[g * interactions + i];
-      if (c && (!candidates_[i] || c->key < candidates_[i]->key)) candidates_[i] = c;
-    }
+  for (const std::optional<Candidate>& c : group_candidates_) {
+    if (!c) continue;
+    std::optional<Candidate>& best = candidates_[c->impact.interaction];
+    if (!best || c->key < best->key) best = c;
+  }
 }
 
 std::optional<FastestImpact> TimestepErrorEstimate::fastest(const Simulation& sim) const {

@@ -64,7 +64,7 @@ class TimestepErrorEstimate {
     FastestImpact impact;
   };
   std::vector<std::optional<Candidate>> candidates_;        ///< by interaction, over the run
-  std::vector<std::optional<Candidate>> group_candidates_;  ///< scratch of observe: by contact group, then interaction
+  std::vector<std::optional<Candidate>> group_candidates_;  ///< scratch of observe: by contact group
 };
 
 }  // namespace dem
