@@ -93,6 +93,7 @@ Run run_box(const ContactLawSpec& law, Integrator integrator, double dt, double 
   test::add_box(*sim, Vec3::Zero(), Vec3::Constant(20e-3));
   add_bouncing_balls(*sim);
   EnergyLedger ledger;
+  sim->add_contact_observer(ledger);
   double potential_at_start = 0.0;
   while (sim->time_s() < duration) {
     sim->step();
@@ -108,6 +109,7 @@ EnergyBalance run_stirred(const ContactLawSpec& law, double dt, double duration,
   if (viscous_coulomb) use_viscous_coulomb_law(*sim);
   add_stirred_scene(*sim);
   EnergyLedger ledger;
+  sim->add_contact_observer(ledger);
   while (sim->time_s() < duration) {
     sim->step();
     ledger.observe(*sim);
@@ -209,6 +211,7 @@ TEST_CASE("Energy ledger: starts at the first evaluated step and refuses skipped
   auto sim = test::one_material({1e-6, Integrator::velocity_verlet, gravity, 0.0}, ContactLawSpec{});
   add_bouncing_balls(*sim);
   EnergyLedger ledger;
+  sim->add_contact_observer(ledger);
   ledger.observe(*sim);
   CHECK_FALSE(ledger.started());
   sim->step();
@@ -225,6 +228,7 @@ TEST_CASE("Energy ledger: intervals partition the total", "[accounting][energy]"
   test::add_box(*sim, Vec3::Zero(), Vec3::Constant(20e-3));
   add_bouncing_balls(*sim);
   EnergyLedger ledger;
+  sim->add_contact_observer(ledger);
   std::vector<EnergyBalance> intervals;
   for (int k = 1; k <= 100000; ++k) {
     sim->step();
@@ -257,6 +261,7 @@ TEST_CASE("Energy ledger: reordering the store between steps keeps the blade vel
   auto sim = test::one_material({1e-6, Integrator::forward_euler, gravity, 0.0}, restitution_law());
   add_stirred_scene(*sim);
   EnergyLedger ledger;
+  sim->add_contact_observer(ledger);
   for (int k = 1; k <= 150000; ++k) {  // 0.15 s: the blade sweeps two balls
     sim->step();
     ledger.observe(*sim);
@@ -270,4 +275,128 @@ TEST_CASE("Energy ledger: reordering the store between steps keeps the blade vel
   INFO(describe(b));
   REQUIRE(b.stirrer_work_J > 1e-6);
   CHECK(std::abs(b.particle_balance_error_J()) < 1e-9 * b.stirrer_work_J);
+}
+
+namespace {
+// The dissipation and contact powers of the last force pass, contact by contact from its
+// records, at the velocities the scheme moves the bodies with (the law's relative velocity
+// plus the half kicks of the forces in the store; energy_ledger.cpp): the formula the ledger
+// splits between the force pass and the step's end, written out whole.
+struct ReferencePowers {
+  double contact_W = 0.0, normal_damping_W = 0.0, tangential_damping_W = 0.0, friction_W = 0.0;
+};
+ReferencePowers reference_powers(const Simulation& sim) {
+  const ParticleStore& p = sim.particles();
+  const double half_dt = 0.5 * sim.settings().time_step_s;
+  auto velocity_kick = [&](std::uint32_t k) -> Vec3 {
+    return p.motion[k] == Motion::integrated ? Vec3(p.force_N[k] * (half_dt / p.mass_kg[k])) : Vec3::Zero();
+  };
+  auto spin_kick = [&](std::uint32_t k) -> Vec3 {
+    return p.motion[k] == Motion::integrated ? Vec3(p.torque_N_m[k] * (half_dt / p.moment_of_inertia_kg_m2[k]))
+                                             : Vec3::Zero();
+  };
+  ReferencePowers r;
+  sim.for_each_contact([&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& res) {
+    const bool pair = ref.wall == ContactRef::no_wall;
+    const Vec3 dv_j = pair ? velocity_kick(ref.j) : Vec3::Zero(), dw_j = pair ? spin_kick(ref.j) : Vec3::Zero();
+    const Vec3 v_rel = kin.tangential_velocity_m_per_s - kin.overlap_rate_m_per_s * kin.normal + velocity_kick(ref.i) -
+                       dv_j - (ref.lever_i_m * spin_kick(ref.i) + ref.lever_j_m * dw_j).cross(kin.normal);
+    const Vec3 w_rel = kin.relative_angular_velocity_rad_per_s + spin_kick(ref.i) - dw_j;
+    r.contact_W +=
+        (res.normal_force_N * kin.normal + res.tangential_force_N).dot(v_rel) + res.extra_torque_on_i_N_m.dot(w_rel);
+    if (kin.overlap_rate_m_per_s != 0.0)
+      r.normal_damping_W += res.normal_damping_power_W * (-v_rel.dot(kin.normal) / kin.overlap_rate_m_per_s);
+    const Vec3& v_t = kin.tangential_velocity_m_per_s;
+    if (v_t.squaredNorm() > 0.0) {
+      const double scale = (v_rel - v_rel.dot(kin.normal) * kin.normal).dot(v_t) / v_t.squaredNorm();
+      r.tangential_damping_W += res.tangential_damping_power_W * scale;
+      r.friction_W += res.friction_power_W * scale;
+    }
+  });
+  return r;
+}
+}  // namespace
+
+TEST_CASE("Energy ledger: its powers, split between the force pass and the step's end, equal those contact by contact",
+          "[accounting][energy]") {
+  // The ledger reads each contact in the force pass, before the forces are summed, and adds the
+  // half kicks' terms at the step's end (they are linear in the kicks). Integrated with the
+  // scheme's rule, its dissipation and contact work must equal those of the whole formula
+  // evaluated from the records after each step, to the single-precision rounding of the terms.
+  for (Integrator integrator : {Integrator::velocity_verlet, Integrator::forward_euler}) {
+    auto sim = test::one_material({1e-6, integrator, gravity, 0.0}, study_law());
+    add_stirred_scene(*sim);
+    EnergyLedger ledger;
+    sim->add_contact_observer(ledger);
+    const double dt = sim->settings().time_step_s;
+    const bool verlet = integrator == Integrator::velocity_verlet;
+    ReferencePowers previous, sum;
+    for (int k = 1; k <= 100000; ++k) {  // 0.1 s: the blade sweeps a ball
+      sim->step();
+      ledger.observe(*sim);
+      const ReferencePowers now = reference_powers(*sim);
+      // Verlet's samples start at step 1, the trapezoidal rule between them; the Euler schemes'
+      // at step 2, each sample's powers over the step that follows it (energy_ledger.cpp).
+      const bool integrate = verlet ? k >= 2 : k >= 3;
+      auto add = [&](double ReferencePowers::*power) {
+        if (integrate) sum.*power += verlet ? 0.5 * dt * (previous.*power + now.*power) : dt * (previous.*power);
+      };
+      add(&ReferencePowers::contact_W);
+      add(&ReferencePowers::normal_damping_W);
+      add(&ReferencePowers::tangential_damping_W);
+      add(&ReferencePowers::friction_W);
+      previous = now;
+    }
+    const EnergyBalance b = ledger.total();
+    INFO(to_string(integrator) << ": " << describe(b));
+    REQUIRE(b.stirrer_work_J > 1e-7);
+    REQUIRE(b.tangential_damping_J > 0.0);
+    REQUIRE(b.friction_J > 0.0);
+    CHECK(b.contact_work_J == Approx(sum.contact_W).epsilon(1e-9));
+    CHECK(b.normal_damping_J == Approx(sum.normal_damping_W).epsilon(1e-7));
+    CHECK(b.tangential_damping_J == Approx(sum.tangential_damping_W).epsilon(1e-7));
+    CHECK(b.friction_J == Approx(sum.friction_W).epsilon(1e-7));
+  }
+}
+
+TEST_CASE("Energy ledger: needs no contact records, and refuses a step whose force pass it did not see",
+          "[accounting][energy]") {
+  auto run = [](bool records) {
+    auto sim = test::one_material({1e-6, Integrator::velocity_verlet, gravity, 0.0}, restitution_law());
+    sim->set_keep_contact_records(records);
+    add_stirred_scene(*sim);
+    EnergyLedger ledger;
+    sim->add_contact_observer(ledger);
+    for (int k = 1; k <= 100000; ++k) {
+      sim->step();
+      ledger.observe(*sim);
+    }
+    return ledger.total();
+  };
+  const EnergyBalance with = run(true), without = run(false);
+  REQUIRE(with.dissipated_J() > 0.0);
+  CHECK(without.dissipated_J() == with.dissipated_J());
+  CHECK(without.contact_work_J == with.contact_work_J);
+  CHECK(without.closure_error_J() == with.closure_error_J());
+
+  auto sim = test::one_material({2e-7, Integrator::velocity_verlet, gravity, 0.0}, restitution_law());
+  add_bouncing_balls(*sim);
+  EnergyLedger unseen;
+  sim->step();
+  try {
+    unseen.observe(*sim);
+    FAIL("a ledger that saw no force pass observed a step");
+  } catch (const SimulationError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("add_contact_observer"));
+  }
+  {
+    EnergyLedger ledger;
+    ScopedContactObserver in_pass(*sim, ledger);
+    CHECK_THROWS_AS(sim->add_contact_observer(ledger), InputError);
+    sim->step();
+    ledger.observe(*sim);
+    CHECK(ledger.started());
+  }
+  sim->step();  // the scope removed the ledger: stepping on must not reach it
+  CHECK(sim->step_count() == 3);
 }

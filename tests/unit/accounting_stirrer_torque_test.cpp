@@ -23,6 +23,7 @@ TEST_CASE("Stirrer: a blade turning in an empty pot draws no power", "[accountin
   for (int i = 0; i < 27; ++i) radii.push_back((i - 13) * 3e-3);
   const RotatingBody& blade = test::add_blade(*sim, radii, 12e-3, r, {900.0, 0.0});
   EnergyLedger ledger;
+  sim->add_contact_observer(ledger);
   for (int k = 0; k < 2000; ++k) {
     sim->step();
     ledger.observe(*sim);
@@ -45,6 +46,7 @@ TEST_CASE("Stirrer: torque of a ball against a turning blade is force times leve
   const Material mat = test::alumina_study();
   const double e_star = effective_youngs_modulus_Pa(mat, mat), omega = 2 * M_PI;
   EnergyLedger ledger;
+  sim->add_contact_observer(ledger);
   double drive_work = 0.0, previous_power = 0.0;
   for (int k = 1; k <= 200; ++k) {
     sim->step();
@@ -89,6 +91,7 @@ TEST_CASE("Stirrer: axis torque is the sum of contact point x force over the bla
     sim->particles().add({-1, 0, r, 3600.0, x - Vec3(0, 0, 5e-8)});  // about the resting overlap
   const StirrerAxis axis = StirrerAxis::of(blade);
   EnergyLedger ledger;
+  sim->add_contact_observer(ledger);
   double drive_work = 0.0, previous_power = 0.0;
   std::size_t checked = 0;
   for (int k = 1; k <= 4000; ++k) {

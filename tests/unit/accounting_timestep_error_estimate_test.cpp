@@ -3,10 +3,13 @@
 // sphere on a wall it must give exactly what that wall impact gives when run directly
 // (measure_impact), and its converged run must agree with the Hertz closed form.
 #include <catch2/catch.hpp>
+#include <limits>
+#include <optional>
 
 #include "dem/accounting/impact_response.h"
 #include "dem/accounting/timestep_error_estimate.h"
 #include "dem/contact/hertz_impact.h"
+#include "dem/core/error.h"
 #include "support/scenes.h"
 
 using namespace dem;
@@ -58,6 +61,7 @@ TEST_CASE("Time-step estimate: the fastest impact and its replay match the impac
     const double dt = ref.duration_s / 20;
     auto observed = ball_on_floor(speed, dt, integrator, law);
     TimestepErrorEstimate estimate;
+    observed->add_contact_observer(estimate);
     for (int s = 0; s < 200; ++s) {
       observed->step();
       estimate.observe(*observed);
@@ -97,6 +101,7 @@ TEST_CASE("Time-step estimate: a linear law's contact time is the half period, w
   const double mass = test::sphere_mass_kg(test::alumina_study(), radius);
   auto sim = ball_on_floor(3.0, 1e-6, Integrator::velocity_verlet, law);
   TimestepErrorEstimate estimate;
+  sim->add_contact_observer(estimate);
   CHECK_FALSE(estimate.report(*sim));  // no contact seen yet
   for (int s = 0; s < 100; ++s) {
     sim->step();
@@ -105,4 +110,64 @@ TEST_CASE("Time-step estimate: a linear law's contact time is the half period, w
   const auto report = estimate.report(*sim);
   REQUIRE(report);
   CHECK(report->impact.contact_time_s == Approx(M_PI * std::sqrt(mass / 1e5)).epsilon(1e-12));
+}
+
+TEST_CASE("Time-step estimate: the force pass's candidates are the fastest impact of the records, with or without them",
+          "[accounting][timestep_error]") {
+  // Forty balls of two sizes dropped on the floor at different speeds, touching at different
+  // steps. The reference goes through every contact of every step's records with the key's
+  // definition (Hertz t_c grows with m*^2 / (R* v)); the estimate reads the contacts in the force
+  // pass, in runs of eight.
+  auto run = [](bool records) {
+    auto sim = test::one_material({1e-6, Integrator::velocity_verlet, Vec3::Zero(), 0.0}, ContactLawSpec{});
+    sim->set_keep_contact_records(records);
+    test::add_floor(*sim);
+    const double rho = sim->interactions().materials()[0].density_kg_per_m3;
+    for (int k = 0; k < 40; ++k) {
+      const double speed = 0.5 + 0.05 * ((k * 17) % 37), r = k % 3 == 0 ? 1.0e-3 : 1.5e-3;
+      sim->particles().add({-1, 0, r, rho, {4e-3 * k, 0, r + (1.0 + 0.37 * (k % 5)) * 1e-6 * speed}, {0, 0, -speed}});
+    }
+    TimestepErrorEstimate estimate;
+    sim->add_contact_observer(estimate);
+    double best_key = std::numeric_limits<double>::infinity(), best_speed = 0.0, best_time = 0.0;
+    for (int s = 0; s < 300; ++s) {
+      sim->step();
+      estimate.observe(*sim);
+      if (!records) continue;
+      sim->for_each_contact([&](const ContactRef&, const ContactKinematics& k, const ContactResult&) {
+        const double v = k.overlap_rate_m_per_s;
+        if (!(v > 0.0)) return;
+        const double key = k.effective_mass_kg * k.effective_mass_kg / (k.effective_radius_m * v);
+        if (key < best_key) {
+          best_key = key;
+          best_speed = v;
+          best_time = sim->force_time_s();
+        }
+      });
+    }
+    const std::optional<FastestImpact> f = estimate.fastest(*sim);
+    REQUIRE(f);
+    if (records) {
+      CHECK(f->approach_speed_m_per_s == best_speed);
+      CHECK(f->time_s == best_time);
+    }
+    return *f;
+  };
+  const FastestImpact with = run(true), without = run(false);
+  // A 1 mm ball (every third) at the fastest of their speeds, 2.2 m/s: a 1.5 mm one's m*^2 / R*
+  // is 1.5^5 = 7.6 times as large, and the fastest of them comes at 2.3 m/s.
+  CHECK(with.effective_radius_m == 1.0e-3);
+  CHECK(with.approach_speed_m_per_s == Approx(2.2).epsilon(1e-3));
+  CHECK(without.approach_speed_m_per_s == with.approach_speed_m_per_s);
+  CHECK(without.time_s == with.time_s);
+
+  auto sim = ball_on_floor(1.0, 1e-6, Integrator::velocity_verlet, ContactLawSpec{});
+  TimestepErrorEstimate unseen;
+  sim->step();
+  try {
+    unseen.observe(*sim);
+    FAIL("an estimate that saw no force pass observed a step");
+  } catch (const SimulationError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("add_contact_observer"));
+  }
 }

@@ -29,6 +29,7 @@ std::string bounce(Integrator integrator, double dt, int steps) {
   test::add_floor(*sim);
   test::add_ball_above_floor(*sim, radius, 1e-3, Vec3::Zero());
   EnergyLedger ledger;
+  sim->add_contact_observer(ledger);
   RunGuards guards({0.3, 0.5, 10});
   try {
     for (int s = 1; s <= steps; ++s) {

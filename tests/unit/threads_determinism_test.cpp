@@ -437,7 +437,9 @@ TEST_CASE("Threads: the energy ledger and the time-step error estimate are the s
   auto observe = [](int threads) {
     auto sim = mill_like_scene(threads, Integrator::velocity_verlet);
     EnergyLedger ledger;
+    sim->add_contact_observer(ledger);
     TimestepErrorEstimate timestep_error;
+    sim->add_contact_observer(timestep_error);
     double first_J = 0.0;
     for (int s = 0; s < 150; ++s) {
       sim->step();

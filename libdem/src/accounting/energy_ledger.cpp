@@ -67,7 +67,16 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   const ParticleStore& p = sim.particles();
   const Vec3& g = sim.settings().gravity_m_per_s2;
   const int threads = sim.threads_used();
+  if (!pass_step_ || *pass_step_ + 1 != sim.step_count() || groups_.size() != sim.contact_group_count())
+    throw SimulationError("EnergyLedger: the ledger did not see the force pass of step " +
+                          std::to_string(sim.step_count()) +
+                          "; add it to the simulation (Simulation::add_contact_observer) before the first step");
+  const bool verlet = sim.settings().integrator == Integrator::velocity_verlet;
+  const double half_dt = 0.5 * sim.settings().time_step_s;
   particle_sums_.assign((p.size() + particles_per_block - 1) / particles_per_block, ParticleSums{});
+  // Each body's half kick, once: the contacts' loop below reads them, with no division.
+  velocity_kick_m_per_s_.assign(p.size() + 1, Eigen::Vector3f::Zero());
+  spin_kick_rad_per_s_.assign(p.size() + 1, Eigen::Vector3f::Zero());
   for_each_part_on_threads(particle_sums_.size(), threads, [&](std::size_t b) {
     ParticleSums& s = particle_sums_[b];
     for (std::size_t k = b * particles_per_block, end = std::min(p.size(), k + particles_per_block); k < end; ++k) {
@@ -75,13 +84,20 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
       s.translational_J += 0.5 * p.mass_kg[k] * p.velocity_m_per_s[k].squaredNorm();
       s.rotational_J += 0.5 * p.moment_of_inertia_kg_m2[k] * p.angular_velocity_rad_per_s[k].squaredNorm();
       s.gravity_W += p.mass_kg[k] * g.dot(p.velocity_m_per_s[k]);
+      if (p.motion[k] != Motion::integrated) continue;
+      const Vec3 dv = p.force_N[k] * (half_dt / p.mass_kg[k]);
+      const Vec3 dw = p.torque_N_m[k] * (half_dt / p.moment_of_inertia_kg_m2[k]);
+      velocity_kick_m_per_s_[k] = dv.cast<float>();
+      spin_kick_rad_per_s_[k] = dw.cast<float>();
+      s.contact_kick_W += (p.force_N[k] - p.mass_kg[k] * g).dot(dv) + p.torque_N_m[k].dot(dw);
     }
   });
-  double translational = 0.0, rotational = 0.0, gravity_power = 0.0;
+  double translational = 0.0, rotational = 0.0, gravity_power = 0.0, contact_kick_power = 0.0;
   for (const ParticleSums& s : particle_sums_) {
     translational += s.translational_J;
     rotational += s.rotational_J;
     gravity_power += s.gravity_W;
+    contact_kick_power += s.contact_kick_W;
   }
   current_prescribed_.clear();
   for (std::size_t k = 0; k < p.size(); ++k)
@@ -99,43 +115,32 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     return power;
   };
 
-  const bool verlet = sim.settings().integrator == Integrator::velocity_verlet;
-  const double half_dt = 0.5 * sim.settings().time_step_s;
-  auto half_kick = [&](std::uint32_t k, Vec3& dv, Vec3& dw) {
-    if (p.motion[k] != Motion::integrated) return;
-    dv = p.force_N[k] * (half_dt / p.mass_kg[k]);
-    dw = p.torque_N_m[k] * (half_dt / p.moment_of_inertia_kg_m2[k]);
-  };
-  // The law reports its dissipation at the velocities it was evaluated with; the scheme moves the
-  // bodies with v_rel below. A dissipative force is along its own velocity (a dashpot) or against
-  // the slip (Coulomb), so its power at v_rel is the law's power scaled by the projection of v_rel
-  // on the law's velocity: the dissipation the scheme applies, to the order of the contact work.
-  // (Reference mill, 10 ms, closure error in % of the stirrer work: with the law's velocities
-  // 7.3 velocity Verlet, 12.8 forward Euler; so 1.1 and 6.2; whole runs in docs/stirred-mill.md.)
+  // The half kicks' terms of the dissipation powers, contact by contact (observe_group). Those of
+  // the contact power are the loads' power on each body at its half kick, (F - m g) . dv + T . dw,
+  // summed above over the bodies.
   contact_sums_.assign(sim.contact_group_count(), ContactSums{});
   sim.for_each_contact_group_on_threads([&](std::size_t group) {
-    ContactSums& s = contact_sums_[group];
-    sim.for_each_contact_in_group(group, [&](const ContactRef& ref, const ContactKinematics& kin, const ContactResult& r) {
-      Vec3 dv_i = Vec3::Zero(), dw_i = Vec3::Zero(), dv_j = Vec3::Zero(), dw_j = Vec3::Zero();
-      half_kick(ref.i, dv_i, dw_i);
-      if (ref.wall == ContactRef::no_wall) half_kick(ref.j, dv_j, dw_j);
-      const Vec3 v_rel = kin.tangential_velocity_m_per_s - kin.overlap_rate_m_per_s * kin.normal + dv_i - dv_j -
-                         (ref.lever_i_m * dw_i + ref.lever_j_m * dw_j).cross(kin.normal);
-      const Vec3 w_rel = kin.relative_angular_velocity_rad_per_s + dw_i - dw_j;
-      s.contact_W +=
-          (r.normal_force_N * kin.normal + r.tangential_force_N).dot(v_rel) + r.extra_torque_on_i_N_m.dot(w_rel);
-      const double rate = kin.overlap_rate_m_per_s;
-      if (rate != 0.0) s.normal_damping_W += r.normal_damping_power_W * (-v_rel.dot(kin.normal) / rate);
-      const Vec3& v_t = kin.tangential_velocity_m_per_s;
-      const double v_t2 = v_t.squaredNorm();
-      if (v_t2 > 0.0) {
-        const double scale = (v_rel - v_rel.dot(kin.normal) * kin.normal).dot(v_t) / v_t2;
-        s.tangential_damping_W += r.tangential_damping_power_W * scale;
-        s.friction_W += r.friction_power_W * scale;
-      }
-    });
+    const GroupPart& part = groups_[group];
+    ContactSums s = part.at_law_velocities;
+    for (std::size_t k = 0; k < part.kick_term_count; ++k) {
+      const KickTerm& t = part.kick_terms[k];
+      const Vec3 dv = (velocity_kick_m_per_s_[t.i] - velocity_kick_m_per_s_[t.j]).cast<double>();
+      const Vec3 lever_dw =
+          (double(t.lever_i_m) * spin_kick_rad_per_s_[t.i].cast<double>() + double(t.lever_j_m) * spin_kick_rad_per_s_[t.j].cast<double>());
+      const Vec3 n = t.normal.cast<double>(), u = t.tangent_m_per_s.cast<double>();
+      s.normal_damping_W -= t.normal_damping_N * dv.dot(n);
+      // lever_dw . (n x u) as scalars: Eigen's cross() went through the stack, and its reload
+      // stalled on the store forward (a quarter of this function's time).
+      const double spin_slip = lever_dw.x() * (n.y() * u.z() - n.z() * u.y()) +
+                               lever_dw.y() * (n.z() * u.x() - n.x() * u.z()) +
+                               lever_dw.z() * (n.x() * u.y() - n.y() * u.x());
+      const double slip = dv.dot(u) - spin_slip;
+      s.tangential_damping_W += t.tangential_damping_N_s_per_m * slip;
+      s.friction_W += t.friction_N_s_per_m * slip;
+    }
+    contact_sums_[group] = s;
   });
-  double contact_power = 0.0, normal_damping_power = 0.0, tangential_damping_power = 0.0, friction_power = 0.0;
+  double contact_power = contact_kick_power, normal_damping_power = 0.0, tangential_damping_power = 0.0, friction_power = 0.0;
   for (const ContactSums& s : contact_sums_) {
     contact_power += s.contact_W;
     normal_damping_power += s.normal_damping_W;
@@ -170,6 +175,86 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   have_previous_state_ = true;
   if (!complete) return std::nullopt;
   return s;
+}
+
+void EnergyLedger::start_pass(const Simulation& sim, std::size_t groups) {
+  pass_step_ = sim.step_count();
+  groups_.resize(groups);
+  for (GroupPart& part : groups_) {
+    part.at_law_velocities = ContactSums{};
+    part.kick_term_count = 0;
+  }
+}
+
+// The law reports its dissipation at the velocities it was evaluated with; the scheme moves the
+// bodies with v_rel = v_law + (dv_i - dv_j) - (lever_i dw_i + lever_j dw_j) x n, the half kicks
+// of take_sample added. A dissipative force is along its own velocity (a dashpot) or against the
+// slip (Coulomb), so its power at v_rel is the law's power scaled by the projection of v_rel on
+// the law's velocity: the dissipation the scheme applies, to the order of the contact work.
+// (Reference mill, 10 ms, closure error in % of the stirrer work: with the law's velocities 7.3
+// velocity Verlet, 12.8 forward Euler; so 1.1 and 6.2; whole runs in docs/stirred-mill.md.)
+// The scale is linear in the half kicks, which are known only once the pass has summed every
+// force: here the part at the law's velocities, and each contact's coefficients of the kicks,
+// P_n / rate along n and P_t / |v_t|^2 along u = v_t - (n . v_t) n, since
+//   -v_rel . n / rate = -v_law . n / rate - (dv_i - dv_j) . n / rate
+//   (v_rel - (v_rel . n) n) . v_t / |v_t|^2 = v_rel . u / |v_t|^2
+//     = (v_law . u + (dv_i - dv_j) . u - (lever_i dw_i + lever_j dw_j) . (n x u)) / |v_t|^2.
+void EnergyLedger::observe_group(const Simulation& sim, const ObservedContactGroup& group) {
+  // Over the columns through local pointers, the sums in locals and the terms written by index:
+  // with the sums in the group's part and push_back, each contact reloaded them (aliasing).
+  using F = ContactField;
+  const ContactColumns& c = group.contacts;
+  const double *nx = c[F::normal_x], *ny = c[F::normal_y], *nz = c[F::normal_z], *rate = c[F::overlap_rate_m_per_s];
+  const double *vx = c[F::tangential_velocity_x], *vy = c[F::tangential_velocity_y], *vz = c[F::tangential_velocity_z];
+  const double *fn = c[F::normal_force_N], *fx = c[F::tangential_force_x], *fy = c[F::tangential_force_y],
+               *fz = c[F::tangential_force_z];
+  const double *normal_damping = c[F::normal_damping_power_W], *tangential_damping = c[F::tangential_damping_power_W],
+               *friction = c[F::friction_power_W];
+  const double *tx = c[F::extra_torque_x], *ty = c[F::extra_torque_y], *tz = c[F::extra_torque_z];
+  const double *wx = c[F::relative_angular_velocity_x], *wy = c[F::relative_angular_velocity_y],
+               *wz = c[F::relative_angular_velocity_z];
+  const auto no_kick = static_cast<std::uint32_t>(sim.particles().size());
+  GroupPart& part = groups_[group.index];
+  if (part.kick_terms.size() < group.size) part.kick_terms.resize(group.size);
+  KickTerm* terms = part.kick_terms.data();
+  std::size_t kept = 0;
+  ContactSums s;
+  for (std::size_t k = 0; k < group.size; ++k) {
+    const ContactRef& ref = group.refs[k];
+    const Vec3 n(nx[k], ny[k], nz[k]), v_t(vx[k], vy[k], vz[k]);
+    const Vec3 v_law = v_t - rate[k] * n;
+    s.contact_W += (fn[k] * n + Vec3(fx[k], fy[k], fz[k])).dot(v_law);
+    if (tx) s.contact_W += Vec3(tx[k], ty[k], tz[k]).dot(wx ? Vec3(wx[k], wy[k], wz[k]) : Vec3::Zero());
+    double normal_damping_N = 0.0, tangential_damping_N_s_per_m = 0.0, friction_N_s_per_m = 0.0;
+    Vec3 tangent = Vec3::Zero();
+    if (rate[k] != 0.0) {
+      normal_damping_N = normal_damping[k] / rate[k];
+      s.normal_damping_W -= normal_damping_N * v_law.dot(n);
+    }
+    const double v_t2 = v_t.squaredNorm();
+    if (v_t2 > 0.0) {
+      tangent = v_t - v_t.dot(n) * n;
+      const double per_v_t2 = 1.0 / v_t2;
+      tangential_damping_N_s_per_m = tangential_damping[k] * per_v_t2;
+      friction_N_s_per_m = friction[k] * per_v_t2;
+      const double along = v_law.dot(tangent);
+      s.tangential_damping_W += tangential_damping_N_s_per_m * along;
+      s.friction_W += friction_N_s_per_m * along;
+    }
+    const KickTerm t{ref.i,
+                     ref.wall == ContactRef::no_wall ? ref.j : no_kick,
+                     float(ref.lever_i_m),
+                     float(ref.lever_j_m),
+                     n.cast<float>(),
+                     tangent.cast<float>(),
+                     float(normal_damping_N),
+                     float(tangential_damping_N_s_per_m),
+                     float(friction_N_s_per_m)};
+    terms[kept] = t;
+    kept += (normal_damping_N != 0.0 || tangential_damping_N_s_per_m != 0.0 || friction_N_s_per_m != 0.0);
+  }
+  part.kick_term_count = kept;
+  part.at_law_velocities = s;
 }
 
 void EnergyLedger::observe(const Simulation& sim) {

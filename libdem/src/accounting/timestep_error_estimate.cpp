@@ -1,7 +1,9 @@
 #include "dem/accounting/timestep_error_estimate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "dem/contact/contact_law_registry.h"
 #include "dem/contact/hertz_impact.h"
@@ -51,49 +53,69 @@ double TimestepErrorReport::restitution_error() const {
   return at_run_step && converged ? at_run_step->restitution - converged->restitution : nan;
 }
 
+void TimestepErrorEstimate::start_pass(const Simulation& sim, std::size_t groups) {
+  pass_step_ = sim.step_count();
+  group_candidates_.assign(groups, GroupCandidate{});
+}
+
+void TimestepErrorEstimate::observe_group(const Simulation& sim, const ObservedContactGroup& group) {
+  // A group holds the contacts of one interaction. Its best in locals, the candidate made once.
+  const bool linear = sim.interactions().spec(group.interaction).normal.model == NormalModel::linear;
+  using F = ContactField;
+  const double *rate = group.contacts[F::overlap_rate_m_per_s], *mass = group.contacts[F::effective_mass_kg],
+               *radius = group.contacts[F::effective_radius_m];
+  // The key as a fraction, compared crosswise: no division per contact. A receding contact's
+  // denominator is 0, so it never wins, with no branch on the approach (half the contacts
+  // recede). The best starts at 1 / 0, larger than any.
+  double best_numerator = 1.0, best_denominator = 0.0;
+  std::size_t best = group.size;
+  auto numerator = [&](std::size_t k) { return linear ? mass[k] : mass[k] * mass[k]; };
+  auto denominator = [&](std::size_t k) {
+    return linear ? double(rate[k] > 0.0) : radius[k] * std::max(rate[k], 0.0);  // max: no branch
+  };
+  auto beats_best = [&](std::size_t k) { return numerator(k) * best_denominator < best_numerator * denominator(k); };
+  // A new best is rare after the first few contacts: each run of contacts is first tested
+  // against the best at its start, with no dependence from one contact to the next (a running
+  // best made the loop wait on each comparison), and only a run that holds a better one is gone
+  // through in order, which finds the same contact.
+  constexpr std::size_t run = 8;
+  for (std::size_t first = 0; first < group.size; first += run) {
+    const std::size_t last = std::min(group.size, first + run);
+    bool any = false;
+    for (std::size_t k = first; k < last; ++k) any |= beats_best(k);
+    if (!any) continue;
+    for (std::size_t k = first; k < last; ++k)
+      if (beats_best(k)) {
+        best_numerator = numerator(k);
+        best_denominator = denominator(k);
+        best = k;
+      }
+  }
+  if (best == group.size) return;
+  const double best_key = best_numerator / best_denominator;
+  FastestImpact f;
+  f.interaction = group.interaction;
+  f.kind = contact_kind(sim.particles(), group.refs[best]);
+  f.time_s = sim.time_s();  // the pass runs at the force time, before the step's clock moves on
+  f.approach_speed_m_per_s = rate[best];
+  f.effective_mass_kg = mass[best];
+  f.effective_radius_m = radius[best];
+  group_candidates_[group.index].candidate = Candidate{best_key, f};
+}
+
 void TimestepErrorEstimate::observe(const Simulation& sim) {
-  const InteractionTable& table = sim.interactions();
-  const std::size_t interactions = table.size();
-  if (candidates_.size() != interactions) candidates_.resize(interactions);
-  const ParticleStore& p = sim.particles();
-  // Each contact group's best candidate on the step's threads, then the groups' in group order:
-  // a candidate replaces only a larger key, so the first smallest in contact order wins, as in
-  // one loop, on any number of threads.
-  const std::size_t groups = sim.contact_group_count();
-  group_candidates_.assign(groups, std::nullopt);
-  sim.for_each_contact_group_on_threads([&](std::size_t g) {
-    // A group holds the contacts of one interaction. Its best in locals, the candidate made once.
-    const int interaction = sim.contact_group_interaction(g);
-    const bool linear = table.spec(interaction).normal.model == NormalModel::linear;
-    double best_key = std::numeric_limits<double>::infinity();
-    ContactRef best_ref{};
-    double best_speed = 0.0, best_mass = 0.0, best_radius = 0.0;
-    sim.for_each_contact_in_group(g, [&](const ContactRef& ref, const ContactKinematics& k, const ContactResult&) {
-      const double v = k.overlap_rate_m_per_s;
-      if (!(v > 0.0)) return;
-      const double m = k.effective_mass_kg;
-      const double key = linear ? m : m * m / (k.effective_radius_m * v);
-      if (!(key < best_key)) return;
-      best_key = key;
-      best_ref = ref;
-      best_speed = v;
-      best_mass = m;
-      best_radius = k.effective_radius_m;
-    });
-    if (best_key == std::numeric_limits<double>::infinity()) return;
-    FastestImpact f;
-    f.interaction = interaction;
-    f.kind = contact_kind(p, best_ref);
-    f.time_s = sim.force_time_s();
-    f.approach_speed_m_per_s = best_speed;
-    f.effective_mass_kg = best_mass;
-    f.effective_radius_m = best_radius;
-    group_candidates_[g] = Candidate{best_key, f};
-  });
-  for (const std::optional<Candidate>& c : group_candidates_) {
-    if (!c) continue;
-    std::optional<Candidate>& best = candidates_[c->impact.interaction];
-    if (!best || c->key < best->key) best = c;
+  if (sim.step_count() == 0) return;
+  if (!pass_step_ || *pass_step_ + 1 != sim.step_count())
+    throw SimulationError("TimestepErrorEstimate: the estimate did not see the force pass of step " +
+                          std::to_string(sim.step_count()) +
+                          "; add it to the simulation (Simulation::add_contact_observer) before the first step");
+  if (candidates_.size() != sim.interactions().size()) candidates_.resize(sim.interactions().size());
+  // The groups' candidates in group order: a candidate replaces only a larger key, so the first
+  // smallest in contact order wins, as in one loop, on any number of threads.
+  for (const GroupCandidate& g : group_candidates_) {
+    if (!g.candidate) continue;
+    std::optional<Candidate>& best = candidates_[g.candidate->impact.interaction];
+    if (!best || g.candidate->key < best->key) best = g.candidate;
   }
 }
 

@@ -167,6 +167,9 @@ json run_scene(Scene& scene, const RunOptions& options) {
 
   EnergyLedger ledger;
   TimestepErrorEstimate timestep_error;
+  std::optional<ScopedContactObserver> ledger_in_pass, timestep_error_in_pass;
+  if (out.energy_balance) ledger_in_pass.emplace(sim, ledger);
+  if (out.timestep_error) timestep_error_in_pass.emplace(sim, timestep_error);
   const SampleSchedule statistics_schedule{static_cast<std::uint64_t>(out.statistics_every_steps),
                                            out.statistics_start_s};
   ContactStatisticsSettings stats_settings;
@@ -200,10 +203,11 @@ json run_scene(Scene& scene, const RunOptions& options) {
   if (!out.energy_balance)
     warnings.push_back("output.energy_balance = false: no energy ledger, and the run guards do not check for energy "
                        "that appears with no input");
-  // The ledger, the time-step error estimate and the collision log read the contacts of every
-  // step; the statistics and the guards those of the steps they sample. Without the first three,
-  // the other steps keep no records and run as the bare step does (docs/performance.md).
-  const bool records_every_step = out.energy_balance || out.timestep_error || out.collisions;
+  // The collision log reads the records of every step; the statistics and the guards those of
+  // the steps they sample. (The ledger and the time-step error estimate read every step's contacts
+  // in the force pass, with no records.) Without collisions, the other steps keep no records and
+  // run as the bare step does (docs/performance.md).
+  const bool records_every_step = out.collisions;
   // Whether the step that comes next keeps them (its step_count(), and whether it is the last):
   // at every multiple of the statistics' cadence, before their window too, a superset of the
   // steps they sample whatever the round-off of the window's bound.

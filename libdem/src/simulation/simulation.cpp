@@ -15,6 +15,7 @@
 
 #include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
+#include "dem/simulation/contact_pass_observer.h"
 
 namespace dem {
 
@@ -114,6 +115,16 @@ Simulation::Simulation(SimulationSettings settings) : settings_(settings) {
 void Simulation::add_wall(std::unique_ptr<Wall> wall) {
   walls_.push_back(std::move(wall));
   started_ = false;
+}
+
+void Simulation::add_contact_observer(ContactPassObserver& observer) {
+  if (std::find(contact_observers_.begin(), contact_observers_.end(), &observer) != contact_observers_.end())
+    throw InputError("add_contact_observer: this observer is already added");
+  contact_observers_.push_back(&observer);
+}
+
+void Simulation::remove_contact_observer(ContactPassObserver& observer) {
+  std::erase(contact_observers_, &observer);
 }
 
 void Simulation::add_motion(std::unique_ptr<PrescribedMotion> motion) {
@@ -577,6 +588,7 @@ void Simulation::compute_forces(ThenMove then) {
   }
   item_totals_.assign(items_.size(), ContactTotals{});
   item_thread_.assign(items_.size(), 0);
+  for (ContactPassObserver* o : contact_observers_) o->start_pass(*this, items_.size() * interactions);
   choose_sum_grids();
   for (ForceShare& share : shares_) {
     share.largest_force_N = share.largest_torque_N_m = 0.0;
@@ -647,7 +659,7 @@ void Simulation::compute_forces(ThenMove then) {
     account_waits(std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count());
   }
   if (timed) update_share_speeds();
-  if (records_kept_) list_items_by_thread(threads);
+  list_items_by_thread(threads);
   follow_largest_loads();
   if (failed)  // the buffers must be zero for the next step
     for (ForceShare& share : shares_) {
@@ -875,6 +887,9 @@ void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState&
     const LoadBounds bounds = largest_load_bounds(columns, group.batch.size(), largest_radius_m_);
     share.largest_force_N = std::max(share.largest_force_N, bounds.force_N);
     share.largest_torque_N_m = std::max(share.largest_torque_N_m, bounds.torque_N_m);
+    for (ContactPassObserver* o : contact_observers_)
+      o->observe_group(*this, {group_index(item, static_cast<int>(g)), static_cast<int>(g), group.refs.data(), columns,
+                               group.batch.size()});
     if (!records_kept_) group.clear();
   }
 }

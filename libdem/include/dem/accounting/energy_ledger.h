@@ -1,6 +1,8 @@
 #pragma once
-// Energy balance of a run, as an observer: after every Simulation::step() the caller passes the
-// simulation to observe(); nothing runs in a scene that does not use it.
+// Energy balance of a run, as an observer: it is added to the simulation before the first step
+// (Simulation::add_contact_observer), which hands it each force pass's contacts, and after every
+// Simulation::step() the caller passes the simulation to observe(); nothing runs in a scene that
+// does not use it, and it needs no contact records (SimulationSettings::keep_contact_records).
 //
 //   d(KE_trans) + d(KE_rot) + d(E_elastic) = W_stirrer + W_gravity - D_normal - D_tangential - D_friction
 //
@@ -25,6 +27,8 @@
 #include <optional>
 #include <vector>
 
+#include "dem/core/vector.h"
+#include "dem/simulation/contact_pass_observer.h"
 #include "dem/simulation/simulation.h"
 
 namespace dem {
@@ -55,11 +59,17 @@ struct EnergyBalance {
   double relative_contact_balance_error() const;
 };
 
-class EnergyLedger {
+class EnergyLedger final : public ContactPassObserver {
  public:
   /// Call after every step. Observations before the first step are ignored (no force has been
-  /// evaluated yet); throws SimulationError when steps were skipped since the last observation.
+  /// evaluated yet); throws SimulationError when steps were skipped since the last observation,
+  /// or when the ledger did not see the step's force pass (it was not added to the simulation).
   void observe(const Simulation& sim);
+
+  /// The force pass's part (ContactPassObserver): each group's powers at the law's velocities,
+  /// and what observe() needs of each contact for the half kicks' terms.
+  void start_pass(const Simulation& sim, std::size_t groups) override;
+  void observe_group(const Simulation& sim, const ObservedContactGroup& group) override;
 
   /// Whether the balance has a start (the first sample is taken one step later for Euler schemes).
   bool started() const { return first_.has_value(); }
@@ -95,9 +105,28 @@ class EnergyLedger {
   /// A sample's sums over one block of particles, and over one group of contacts (take_sample).
   struct ParticleSums {
     double translational_J = 0.0, rotational_J = 0.0, gravity_W = 0.0;
+    double contact_kick_W = 0.0;  ///< power of the contact loads at the half kicks
   };
   struct ContactSums {
     double contact_W = 0.0, normal_damping_W = 0.0, tangential_damping_W = 0.0, friction_W = 0.0;
+  };
+  /// What one contact's dissipation powers add per unit of its bodies' half kicks (the powers
+  /// are linear in them; energy_ledger.cpp). In single precision: 52 B per contact travel
+  /// through memory, against 96 in double, and over 1,000 steps of the reference mill the
+  /// ledger's sums moved by at most 6e-11 of themselves (the terms are a correction).
+  struct KickTerm {
+    std::uint32_t i, j;  ///< j = the store's size (a body with no kick) for a wall contact
+    float lever_i_m, lever_j_m;
+    Eigen::Vector3f normal;
+    Eigen::Vector3f tangent_m_per_s;  ///< the tangential velocity, less any part along the normal
+    float normal_damping_N;  ///< normal damping power / overlap rate
+    float tangential_damping_N_s_per_m, friction_N_s_per_m;  ///< those powers / |v_t|^2
+  };
+  /// A contact group's sums and terms, from the pass; on cache lines of its own (threads).
+  struct alignas(64) GroupPart {
+    ContactSums at_law_velocities;
+    std::vector<KickTerm> kick_terms;  ///< [0, kick_term_count) hold this pass's; kept between passes
+    std::size_t kick_term_count = 0;
   };
 
   std::optional<Sample> take_sample(const Simulation& sim);
@@ -110,7 +139,11 @@ class EnergyLedger {
   double previous_translational_J_ = 0.0, previous_rotational_J_ = 0.0, previous_gravity_W_ = 0.0;
   std::vector<PrescribedVelocity> previous_prescribed_, current_prescribed_;
   std::vector<ParticleSums> particle_sums_;  ///< scratch of take_sample, by block
+  /// Scratch of take_sample: each body's half kicks, and a last one of zero (KickTerm::j).
+  std::vector<Eigen::Vector3f> velocity_kick_m_per_s_, spin_kick_rad_per_s_;
+  std::vector<GroupPart> groups_;            ///< by contact group of the last force pass
   std::vector<ContactSums> contact_sums_;    ///< scratch of take_sample, by contact group
+  std::optional<std::uint64_t> pass_step_;   ///< step_count() during the last force pass seen
 
   std::optional<Mark> first_, interval_;
   Mark now_;

@@ -12,6 +12,7 @@
 #include "dem/accounting/contact_kind.h"
 #include "dem/accounting/impact_response.h"
 #include "dem/integrate/integrator.h"
+#include "dem/simulation/contact_pass_observer.h"
 #include "dem/simulation/simulation.h"
 
 namespace dem {
@@ -45,10 +46,15 @@ struct TimestepErrorReport {
   double restitution_error() const;
 };
 
-class TimestepErrorEstimate {
+class TimestepErrorEstimate final : public ContactPassObserver {
  public:
-  /// Call after every step (the approach speed of an impact is largest at first touch).
+  /// Add the estimate to the simulation before the first step (Simulation::add_contact_observer)
+  /// and call this after every step (the approach speed of an impact is largest at first touch).
+  /// Throws SimulationError when it did not see the step's force pass.
   void observe(const Simulation& sim);
+  /// The force pass's part (ContactPassObserver): each contact group's best candidate.
+  void start_pass(const Simulation& sim, std::size_t groups) override;
+  void observe_group(const Simulation& sim, const ObservedContactGroup& group) override;
   /// The contact with the shortest contact time so far, nothing before any approaching contact.
   std::optional<FastestImpact> fastest(const Simulation& sim) const;
   /// The report for the fastest impact (runs the two isolated impacts: a few thousand steps of
@@ -64,7 +70,12 @@ class TimestepErrorEstimate {
     FastestImpact impact;
   };
   std::vector<std::optional<Candidate>> candidates_;        ///< by interaction, over the run
-  std::vector<std::optional<Candidate>> group_candidates_;  ///< scratch of observe: by contact group
+  /// By contact group of the last force pass (on cache lines of their own: threads).
+  struct alignas(64) GroupCandidate {
+    std::optional<Candidate> candidate;
+  };
+  std::vector<GroupCandidate> group_candidates_;
+  std::optional<std::uint64_t> pass_step_;  ///< step_count() during the last force pass seen
 };
 
 }  // namespace dem

@@ -40,6 +40,8 @@
 
 namespace dem {
 
+class ContactPassObserver;
+
 struct SimulationSettings {
   double time_step_s = 1e-6;
   Integrator integrator = Integrator::velocity_verlet;
@@ -66,8 +68,9 @@ struct SimulationSettings {
   /// Keep every contact of the last force evaluation (kinematics, history, result: about 230 B
   /// each) for for_each_contact. With false, each thread evaluates its contacts in one scratch
   /// batch reused work item after work item, so they are never written back to memory, and only
-  /// contact_totals() remains: for runs that read no per-contact data (docs/performance.md, "Contact
-  /// records"). Records are a choice per force evaluation: a pass without them keeps the memory
+  /// contact_totals() remains: for runs that read no per-contact data after the step, or read it
+  /// in the pass (ContactPassObserver: the energy ledger, the time-step error estimate)
+  /// (docs/performance.md, "Contact records"). Records are a choice per force evaluation: a pass without them keeps the memory
   /// of the last records for the next pass that keeps them (a caller that reads them every few
   /// steps, as the driver's contact statistics, does not allocate them anew each time).
   bool keep_contact_records = true;
@@ -134,29 +137,27 @@ class Simulation {
   /// kept no contact records (SimulationSettings::keep_contact_records).
   template <class F>
   void for_each_contact(F&& f) const {
+    require_contact_records();
     for (std::size_t g = 0; g < contact_group_count(); ++g) for_each_contact_in_group(g, f);
   }
-  /// The same records in groups (work item by work item, then interaction; the same groups on
-  /// any number of threads): for loops that share the groups out between threads and add each
-  /// group's sums in group order, so that their result does not depend on the threads. Groups
-  /// 0 .. contact_group_count() - 1; the count throws as for_each_contact does without records.
-  std::size_t contact_group_count() const {
-    require_contact_records();
-    return groups_.size();
-  }
+  /// The contacts of the last force evaluation come in groups (work item by work item, then
+  /// interaction; the same groups on any number of threads), 0 .. contact_group_count() - 1,
+  /// with or without records: for loops that share the groups out between threads and add each
+  /// group's sums in group order, so that their result does not depend on the threads, and for
+  /// the groups a ContactPassObserver sees.
+  std::size_t contact_group_count() const { return items_.size() * interactions_.size(); }
   /// The interaction (InteractionTable index) of every contact of a group.
   int contact_group_interaction(std::size_t group) const {
     return static_cast<int>(group % interactions_.size());
   }
   /// Calls part(group) once for every group, on the last force pass's threads (OpenMP), each
-  /// group on the thread that evaluated its contacts, whose core still holds much of its
-  /// records: for observers that keep a result per group and add them in group order (the same
-  /// on any number of threads). part may write only what belongs to its group. (The driver
-  /// with every output on two threads took 1.09 times as long with the groups split evenly by
-  /// count, 1.3 times with them handed out in turn; docs/performance.md, "Fourteenth session".)
+  /// group on the thread that evaluated its contacts, whose core still holds much of them:
+  /// for observers that keep a result per group and add them in group order (the same on any
+  /// number of threads). part may write only what belongs to its group. (The driver with every
+  /// output on two threads took 1.09 times as long with the groups split evenly by count, 1.3
+  /// times with them handed out in turn; docs/performance.md, "Fourteenth session".)
   template <class Part>
   void for_each_contact_group_on_threads(Part&& part) const {
-    require_contact_records();
     const std::size_t interactions = interactions_.size();
     const int threads = static_cast<int>(thread_items_start_.size()) - 1;
     auto run = [&](int t) {
@@ -164,7 +165,7 @@ class Simulation {
         for (std::size_t g = 0; g < interactions; ++g) part(group_index(items_by_thread_[k], static_cast<int>(g)));
     };
     if (threads <= 1) {
-      for (std::size_t g = 0; g < groups_.size(); ++g) part(g);
+      for (std::size_t g = 0; g < contact_group_count(); ++g) part(g);
       return;
     }
 #ifdef _OPENMP
@@ -172,12 +173,20 @@ class Simulation {
 #endif
     for (int t = 0; t < threads; ++t) run(t);
   }
+  /// The records of one group (throws as for_each_contact does without them).
   template <class F>
   void for_each_contact_in_group(std::size_t group, F&& f) const {
+    require_contact_records();
     const Group& g = groups_[group];
     const ContactColumns columns = g.batch.columns();
     for (std::size_t k = 0; k < g.refs.size(); ++k) f(g.refs[k], columns.kinematics(k), columns.result(k));
   }
+
+  /// Hands every force pass's groups of contacts to the observer, from the next pass on (see
+  /// contact_pass_observer.h). The simulation does not own it: it must outlive the steps, or be
+  /// removed first. Adding one twice is refused (InputError).
+  void add_contact_observer(ContactPassObserver& observer);
+  void remove_contact_observer(ContactPassObserver& observer);
 
   /// Kinetic energy (translation + rotation) of the integrated particles.
   double kinetic_energy_J() const;
@@ -337,6 +346,7 @@ class Simulation {
   InteractionTable interactions_;
   std::vector<std::unique_ptr<Wall>> walls_;
   std::vector<std::unique_ptr<PrescribedMotion>> motions_;
+  std::vector<ContactPassObserver*> contact_observers_;
   std::unique_ptr<NeighbourList> neighbours_;
   std::vector<Group> groups_;
   std::vector<ForceShare> shares_;

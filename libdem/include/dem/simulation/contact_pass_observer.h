@@ -1,0 +1,52 @@
+#pragma once
+// The extension point for observers that read every step's contacts: the force pass hands them
+// each group of contacts (one work item and one interaction) right after its law has run, on the
+// thread that evaluated it, while the group is still in that core's cache. Such an observer needs
+// no contact records (SimulationSettings::keep_contact_records), which cost the pass about a
+// tenth of its time and the reader a second trip through memory (docs/performance.md,
+// "Fifteenth session"). One virtual call per group, none per contact.
+#include <cstddef>
+
+#include "dem/contact/contact_batch.h"
+#include "dem/simulation/simulation.h"
+
+namespace dem {
+
+/// One evaluated group of contacts, as the force pass holds it.
+struct ObservedContactGroup {
+  /// The group's index among the pass's groups, 0 .. Simulation::contact_group_count() - 1: the
+  /// same on any number of threads, so that per-group results added in group order are too.
+  std::size_t index;
+  int interaction;          ///< InteractionTable index of all its contacts
+  const ContactRef* refs;   ///< refs[0 .. size)
+  ContactColumns contacts;  ///< kinematics, histories and the law's results
+  std::size_t size;
+};
+
+class ContactPassObserver {
+ public:
+  virtual ~ContactPassObserver() = default;
+  /// Before a force pass, on the calling thread: the pass will have `groups` groups.
+  virtual void start_pass(const Simulation& sim, std::size_t groups) = 0;
+  /// Once for each group that has contacts, possibly from several threads at once: it may write
+  /// only what belongs to group.index. The particle store is read-only meanwhile; forces and
+  /// torques are being summed.
+  virtual void observe_group(const Simulation& sim, const ObservedContactGroup& group) = 0;
+};
+
+/// Adds an observer to a simulation for the scope's lifetime (declare it after both).
+class ScopedContactObserver {
+ public:
+  ScopedContactObserver(Simulation& sim, ContactPassObserver& observer) : sim_(sim), observer_(observer) {
+    sim_.add_contact_observer(observer_);
+  }
+  ~ScopedContactObserver() { sim_.remove_contact_observer(observer_); }
+  ScopedContactObserver(const ScopedContactObserver&) = delete;
+  ScopedContactObserver& operator=(const ScopedContactObserver&) = delete;
+
+ private:
+  Simulation& sim_;
+  ContactPassObserver& observer_;
+};
+
+}  // namespace dem
