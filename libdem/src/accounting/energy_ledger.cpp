@@ -6,6 +6,7 @@
 #include <string>
 
 #include "dem/core/error.h"
+#include "dem/core/independent_iterations.h"
 #include "dem/core/parts_on_threads.h"
 
 namespace dem {
@@ -74,23 +75,30 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   const bool verlet = sim.settings().integrator == Integrator::velocity_verlet;
   const double half_dt = 0.5 * sim.settings().time_step_s;
   particle_sums_.assign((p.size() + particles_per_block - 1) / particles_per_block, ParticleSums{});
-  // Each body's half kick, once: the contacts' loop below reads them, with no division.
-  velocity_kick_m_per_s_.assign(p.size() + 1, Eigen::Vector3f::Zero());
-  spin_kick_rad_per_s_.assign(p.size() + 1, Eigen::Vector3f::Zero());
+  // Each body's half kick, once: the contacts' loop below reads them, with no division. The
+  // sums in locals: in the block's ParticleSums every kick stored made the next body reload them
+  // (aliasing), a chain through memory.
+  velocity_kick_m_per_s_.resize(p.size() + 1);
+  spin_kick_rad_per_s_.resize(p.size() + 1);
+  velocity_kick_m_per_s_.back() = spin_kick_rad_per_s_.back() = Eigen::Vector3f::Zero();
   for_each_part_on_threads(particle_sums_.size(), threads, [&](std::size_t b) {
-    ParticleSums& s = particle_sums_[b];
+    ParticleSums s;
     for (std::size_t k = b * particles_per_block, end = std::min(p.size(), k + particles_per_block); k < end; ++k) {
-      if (p.motion[k] == Motion::prescribed) continue;
-      s.translational_J += 0.5 * p.mass_kg[k] * p.velocity_m_per_s[k].squaredNorm();
-      s.rotational_J += 0.5 * p.moment_of_inertia_kg_m2[k] * p.angular_velocity_rad_per_s[k].squaredNorm();
-      s.gravity_W += p.mass_kg[k] * g.dot(p.velocity_m_per_s[k]);
-      if (p.motion[k] != Motion::integrated) continue;
-      const Vec3 dv = p.force_N[k] * (half_dt / p.mass_kg[k]);
-      const Vec3 dw = p.torque_N_m[k] * (half_dt / p.moment_of_inertia_kg_m2[k]);
+      Vec3 dv = Vec3::Zero(), dw = Vec3::Zero();
+      if (p.motion[k] != Motion::prescribed) {
+        s.translational_J += 0.5 * p.mass_kg[k] * p.velocity_m_per_s[k].squaredNorm();
+        s.rotational_J += 0.5 * p.moment_of_inertia_kg_m2[k] * p.angular_velocity_rad_per_s[k].squaredNorm();
+        s.gravity_W += p.mass_kg[k] * g.dot(p.velocity_m_per_s[k]);
+      }
+      if (p.motion[k] == Motion::integrated) {
+        dv = p.force_N[k] * (half_dt / p.mass_kg[k]);
+        dw = p.torque_N_m[k] * (half_dt / p.moment_of_inertia_kg_m2[k]);
+        s.contact_kick_W += (p.force_N[k] - p.mass_kg[k] * g).dot(dv) + p.torque_N_m[k].dot(dw);
+      }
       velocity_kick_m_per_s_[k] = dv.cast<float>();
       spin_kick_rad_per_s_[k] = dw.cast<float>();
-      s.contact_kick_W += (p.force_N[k] - p.mass_kg[k] * g).dot(dv) + p.torque_N_m[k].dot(dw);
     }
+    particle_sums_[b] = s;
   });
   double translational = 0.0, rotational = 0.0, gravity_power = 0.0, contact_kick_power = 0.0;
   for (const ParticleSums& s : particle_sums_) {
@@ -200,8 +208,6 @@ void EnergyLedger::start_pass(const Simulation& sim, std::size_t groups) {
 //   (v_rel - (v_rel . n) n) . v_t / |v_t|^2 = v_rel . u / |v_t|^2
 //     = (v_law . u + (dv_i - dv_j) . u - (lever_i dw_i + lever_j dw_j) . (n x u)) / |v_t|^2.
 void EnergyLedger::observe_group(const Simulation& sim, const ObservedContactGroup& group) {
-  // Over the columns through local pointers, the sums in locals and the terms written by index:
-  // with the sums in the group's part and push_back, each contact reloaded them (aliasing).
   using F = ContactField;
   const ContactColumns& c = group.contacts;
   const double *nx = c[F::normal_x], *ny = c[F::normal_y], *nz = c[F::normal_z], *rate = c[F::overlap_rate_m_per_s];
@@ -210,48 +216,70 @@ void EnergyLedger::observe_group(const Simulation& sim, const ObservedContactGro
                *fz = c[F::tangential_force_z];
   const double *normal_damping = c[F::normal_damping_power_W], *tangential_damping = c[F::tangential_damping_power_W],
                *friction = c[F::friction_power_W];
-  const double *tx = c[F::extra_torque_x], *ty = c[F::extra_torque_y], *tz = c[F::extra_torque_z];
-  const double *wx = c[F::relative_angular_velocity_x], *wy = c[F::relative_angular_velocity_y],
-               *wz = c[F::relative_angular_velocity_z];
   const auto no_kick = static_cast<std::uint32_t>(sim.particles().size());
   GroupPart& part = groups_[group.index];
   if (part.kick_terms.size() < group.size) part.kick_terms.resize(group.size);
   KickTerm* terms = part.kick_terms.data();
   std::size_t kept = 0;
-  ContactSums s;
-  for (std::size_t k = 0; k < group.size; ++k) {
-    const ContactRef& ref = group.refs[k];
-    const Vec3 n(nx[k], ny[k], nz[k]), v_t(vx[k], vy[k], vz[k]);
-    const Vec3 v_law = v_t - rate[k] * n;
-    s.contact_W += (fn[k] * n + Vec3(fx[k], fy[k], fz[k])).dot(v_law);
-    if (tx) s.contact_W += Vec3(tx[k], ty[k], tz[k]).dot(wx ? Vec3(wx[k], wy[k], wz[k]) : Vec3::Zero());
-    double normal_damping_N = 0.0, tangential_damping_N_s_per_m = 0.0, friction_N_s_per_m = 0.0;
-    Vec3 tangent = Vec3::Zero();
-    if (rate[k] != 0.0) {
-      normal_damping_N = normal_damping[k] / rate[k];
-      s.normal_damping_W -= normal_damping_N * v_law.dot(n);
+  ContactSums s;  // in locals: in the group's part, every term stored made the next contact reload them
+  // By runs of contacts: first the powers and coefficients in plain doubles over the columns,
+  // with selects, not branches, for a zero rate or slip, so that the compiler vectorises the
+  // loop, divisions and all; then the powers added in contact order and the terms packed.
+  constexpr std::size_t run = 128;
+  double contact_power[run], normal_power[run], tangential_power[run], friction_power[run];
+  double normal_coefficient[run], tangential_coefficient[run], friction_coefficient[run], ux[run], uy[run], uz[run];
+  for (std::size_t first = 0; first < group.size; first += run) {
+    const std::size_t count = std::min(run, group.size - first);
+    DEM_INDEPENDENT_ITERATIONS
+    for (std::size_t q = 0; q < count; ++q) {
+      const std::size_t k = first + q;
+      const double n_x = nx[k], n_y = ny[k], n_z = nz[k], r = rate[k], t_x = vx[k], t_y = vy[k], t_z = vz[k];
+      const double law_x = t_x - r * n_x, law_y = t_y - r * n_y, law_z = t_z - r * n_z;  // v_law
+      contact_power[q] = (fn[k] * n_x + fx[k]) * law_x + (fn[k] * n_y + fy[k]) * law_y + (fn[k] * n_z + fz[k]) * law_z;
+      const bool approaching_or_parting = r != 0.0;
+      const double c_n = approaching_or_parting ? normal_damping[k] / (approaching_or_parting ? r : 1.0) : 0.0;
+      normal_coefficient[q] = c_n;
+      normal_power[q] = -c_n * (law_x * n_x + law_y * n_y + law_z * n_z);
+      const double v_t2 = t_x * t_x + t_y * t_y + t_z * t_z;
+      const bool slipping = v_t2 > 0.0;
+      const double per_v_t2 = slipping ? 1.0 / (slipping ? v_t2 : 1.0) : 0.0;
+      const double t_n = t_x * n_x + t_y * n_y + t_z * n_z;
+      const double u_x = t_x - t_n * n_x, u_y = t_y - t_n * n_y, u_z = t_z - t_n * n_z;
+      ux[q] = u_x;
+      uy[q] = u_y;
+      uz[q] = u_z;
+      const double along = law_x * u_x + law_y * u_y + law_z * u_z;
+      const double c_t = tangential_damping[k] * per_v_t2, c_f = friction[k] * per_v_t2;
+      tangential_coefficient[q] = c_t;
+      friction_coefficient[q] = c_f;
+      tangential_power[q] = c_t * along;
+      friction_power[q] = c_f * along;
     }
-    const double v_t2 = v_t.squaredNorm();
-    if (v_t2 > 0.0) {
-      tangent = v_t - v_t.dot(n) * n;
-      const double per_v_t2 = 1.0 / v_t2;
-      tangential_damping_N_s_per_m = tangential_damping[k] * per_v_t2;
-      friction_N_s_per_m = friction[k] * per_v_t2;
-      const double along = v_law.dot(tangent);
-      s.tangential_damping_W += tangential_damping_N_s_per_m * along;
-      s.friction_W += friction_N_s_per_m * along;
+    for (std::size_t q = 0; q < count; ++q) {
+      s.contact_W += contact_power[q];
+      s.normal_damping_W += normal_power[q];
+      s.tangential_damping_W += tangential_power[q];
+      s.friction_W += friction_power[q];
+      const ContactRef& ref = group.refs[first + q];
+      terms[kept] = KickTerm{ref.i,
+                             ref.wall == ContactRef::no_wall ? ref.j : no_kick,
+                             float(ref.lever_i_m),
+                             float(ref.lever_j_m),
+                             Eigen::Vector3f(float(nx[first + q]), float(ny[first + q]), float(nz[first + q])),
+                             Eigen::Vector3f(float(ux[q]), float(uy[q]), float(uz[q])),
+                             float(normal_coefficient[q]),
+                             float(tangential_coefficient[q]),
+                             float(friction_coefficient[q])};
+      kept += (normal_coefficient[q] != 0.0 || tangential_coefficient[q] != 0.0 || friction_coefficient[q] != 0.0);
     }
-    const KickTerm t{ref.i,
-                     ref.wall == ContactRef::no_wall ? ref.j : no_kick,
-                     float(ref.lever_i_m),
-                     float(ref.lever_j_m),
-                     n.cast<float>(),
-                     tangent.cast<float>(),
-                     float(normal_damping_N),
-                     float(tangential_damping_N_s_per_m),
-                     float(friction_N_s_per_m)};
-    terms[kept] = t;
-    kept += (normal_damping_N != 0.0 || tangential_damping_N_s_per_m != 0.0 || friction_N_s_per_m != 0.0);
+  }
+  // A law's extra torque (rolling, twisting) at the law's relative spin; the built-in laws have none.
+  if (const double* tx = c[F::extra_torque_x]) {
+    const double *ty = c[F::extra_torque_y], *tz = c[F::extra_torque_z];
+    const double *wx = c[F::relative_angular_velocity_x], *wy = c[F::relative_angular_velocity_y],
+                 *wz = c[F::relative_angular_velocity_z];
+    if (wx)
+      for (std::size_t k = 0; k < group.size; ++k) s.contact_W += tx[k] * wx[k] + ty[k] * wy[k] + tz[k] * wz[k];
   }
   part.kick_term_count = kept;
   part.at_law_velocities = s;
