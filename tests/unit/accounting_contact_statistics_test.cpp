@@ -9,6 +9,7 @@
 #include "dem/accounting/contact_statistics.h"
 #include "dem/accounting/layer_velocity_profile.h"
 #include "dem/core/error.h"
+#include "dem/particles/lattice_fill.h"
 #include "support/accounting_scenes.h"
 #include "support/scenes.h"
 
@@ -59,6 +60,8 @@ ContactStatisticsSettings exact_bins() {
 TEST_CASE("Contact statistics: counts, means and distributions of a hand-built configuration",
           "[accounting][statistics]") {
   auto sim = hand_built();
+  ContactStatistics stats(exact_bins());
+  sim->add_contact_observer(stats);
   sim->step();
   const ContactCounts now = count_contacts(*sim);
   CHECK(now.ball_ball == 1);
@@ -67,7 +70,6 @@ TEST_CASE("Contact statistics: counts, means and distributions of a hand-built c
   // (2 x 1 ball-ball + 2 ball-blade + 1 ball-wall) / 5 media balls.
   CHECK(now.per_ball(sim->particles().integrated_count()) == Approx(1.0));
 
-  ContactStatistics stats(exact_bins());
   stats.observe(*sim);
   REQUIRE(stats.samples() == 1);
   CHECK(stats.mean_contacts_per_ball() == Approx(1.0));
@@ -102,6 +104,8 @@ TEST_CASE("Contact statistics: samples every k-th step inside the window", "[acc
   ContactStatistics every_third(settings);
   settings.schedule = {3, 5e-6, 1.0};
   ContactStatistics late(settings);
+  sim->add_contact_observer(every_third);
+  sim->add_contact_observer(late);
   for (int k = 0; k < 10; ++k) {
     sim->step();
     every_third.observe(*sim);
@@ -129,8 +133,9 @@ TEST_CASE("Contact statistics: tensile contacts land in the underflow and out of
   auto sim = test::one_material({dt, Integrator::forward_euler, Vec3::Zero(), 0.0}, law);
   sim->particles().add({-1, 0, r, 3600.0, {0, 0, 0}, {-0.5, 0, 0}});
   sim->particles().add({-1, 0, r, 3600.0, {d - 1e-6, 0, 0}, {0.5, 0, 0}});  // F_n = 0.01 - 10 N
-  sim->step();
   ContactStatistics stats(exact_bins());
+  sim->add_contact_observer(stats);
+  sim->step();
   stats.sample(*sim);
   CHECK(stats.mean_normal_force_N() == Approx(k_n * 1e-6 - 10.0).epsilon(1e-9));
   CHECK(stats.normal_force().underflow() == 1);
@@ -253,4 +258,116 @@ TEST_CASE("Histogram: bins, edges and bad input", "[accounting][statistics]") {
   CHECK_THROWS_WITH(ContactStatistics(settings), Catch::Contains("every_steps"));
   CHECK_THROWS_AS(StirrerAxis(Vec3::Zero(), Vec3::Zero()), InputError);
   CHECK_THROWS_WITH(LayerVelocityProfile(LayerVelocitySettings{}), Catch::Contains("layer_velocity.layers"));
+}
+
+TEST_CASE("Contact statistics: the force pass's samples are those of the records, contact by contact, on two threads",
+          "[accounting][statistics]") {
+  // A lattice of balls, slightly overlapping, settling in a pot around a turning blade: ball-ball,
+  // ball-blade and ball-wall contacts in many groups, on two threads. The reference adds every
+  // sampled step's records in Simulation::for_each_contact's order, as the statistics did before
+  // they read the pass.
+  SimulationSettings settings{1e-6, Integrator::forward_euler, {0, 0, -9.81}, 0.0};
+  settings.threads = 2;
+  settings.min_work_per_thread = 0;
+  ContactLawSpec law;
+  law.normal.incremental = true;
+  law.tangential = {TangentialModel::linear_ratio, 0.2};
+  law.damping.rule = DampingRule::study;
+  law.friction_coefficient = 0.2;
+  auto sim = test::one_material(settings, law);
+  test::add_pot(*sim, 22e-3, 30e-3);
+  const double pitch = d - 2e-6, z0 = r - 1e-6;  // the blade on lattice sites: its neighbours touch it
+  test::add_blade(*sim, {2 * pitch, 3 * pitch, 4 * pitch, 5 * pitch}, z0, r, {300.0, 0.0});
+  LatticeFill fill;
+  fill.pitch_m = pitch;
+  fill.origin_m = {0, 0, z0};
+  fill.region.radius_m = 22e-3 - r + 1e-6;
+  fill.region.z_max_m = 12e-3;
+  fill.obstacle_clearance_m = pitch;
+  fill.count = 500;
+  std::vector<Vec3> blade;
+  for (std::size_t k = 0; k < sim->particles().size(); ++k) blade.push_back(sim->particles().position_m[k]);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> speed(-0.05, 0.05);
+  for (const Vec3& x : fill_lattice(fill, blade))
+    sim->particles().add({-1, 0, r, 3600.0, x, {speed(random), speed(random), speed(random)}});
+
+  ContactStatisticsSettings stats_settings = exact_bins();
+  stats_settings.normal_force_edges_N = log_edges(1e-5, 1e2, 70);
+  stats_settings.tangential_force_edges_N = log_edges(1e-7, 1e1, 70);
+  stats_settings.force_ratio_edges = linear_edges(0.0, 0.25, 50);
+  stats_settings.blade_radius_edges_m = linear_edges(3e-3, 18e-3, 5);
+  stats_settings.schedule = {4, 10e-6, 1.0};
+  ContactStatistics in_pass(stats_settings);
+  sim->add_contact_observer(in_pass);
+
+  std::uint64_t samples = 0;
+  ContactCounts counts;
+  double normal_by_kind[3] = {}, tangential_by_kind[3] = {}, ratio_sum = 0.0;
+  std::uint64_t ratios = 0;
+  Histogram normal("n", stats_settings.normal_force_edges_N), blade_force("b", stats_settings.blade_radius_edges_m);
+  for (int s = 0; s < 60; ++s) {
+    sim->step();
+    in_pass.observe(*sim);
+    if (!stats_settings.schedule.due(*sim)) continue;
+    ++samples;
+    const ParticleStore& p = sim->particles();
+    sim->for_each_contact([&](const ContactRef& ref, const ContactKinematics&, const ContactResult& res) {
+      const ContactKind kind = contact_kind(p, ref);
+      (kind == ContactKind::ball_ball ? counts.ball_ball : kind == ContactKind::ball_blade ? counts.ball_blade
+                                                                                          : counts.ball_wall)++;
+      const double fn = res.normal_force_N, ft = res.tangential_force_N.norm();
+      normal_by_kind[int(kind)] += fn;
+      tangential_by_kind[int(kind)] += ft;
+      normal.add(fn);
+      if (fn > 0.0) {
+        ratio_sum += ft / fn;
+        ++ratios;
+      }
+      if (kind == ContactKind::ball_blade) {
+        const std::uint32_t b = p.motion[ref.i] == Motion::prescribed ? ref.i : ref.j;
+        blade_force.add(stats_settings.axis.radial_distance_m(p.position_m[b]), fn);
+      }
+    });
+  }
+  REQUIRE(sim->threads_used() == 2);
+  REQUIRE(sim->contact_group_count() > 4 * sim->interactions().size());
+  REQUIRE(samples == 13);  // steps 12, 16, ..., 60: the window opens at 10 us
+  REQUIRE(counts.ball_ball > 500);
+  REQUIRE(counts.ball_blade > 10);
+  REQUIRE(counts.ball_wall > 100);
+  CHECK(in_pass.samples() == samples);
+  CHECK(in_pass.counts().ball_ball == counts.ball_ball);
+  CHECK(in_pass.counts().ball_blade == counts.ball_blade);
+  CHECK(in_pass.counts().ball_wall == counts.ball_wall);
+  // The means of all kinds add the kinds' sums in kind order.
+  const double contacts = double(counts.total());
+  const double normal_sum = 0.0 + normal_by_kind[0] + normal_by_kind[1] + normal_by_kind[2];
+  const double tangential_sum = 0.0 + tangential_by_kind[0] + tangential_by_kind[1] + tangential_by_kind[2];
+  CHECK(in_pass.mean_normal_force_N() == normal_sum / contacts);
+  CHECK(in_pass.mean_tangential_force_N() == tangential_sum / contacts);
+  CHECK(in_pass.mean_normal_force_N(ContactKind::ball_blade) == normal_by_kind[1] / double(counts.ball_blade));
+  CHECK(in_pass.mean_force_ratio() == ratio_sum / double(ratios));
+  CHECK(in_pass.normal_force().counts() == normal.counts());
+  CHECK(in_pass.normal_force().sums() == normal.sums());
+  REQUIRE(in_pass.blade_normal_force());
+  CHECK(in_pass.blade_normal_force()->counts() == blade_force.counts());
+  CHECK(in_pass.blade_normal_force()->sums() == blade_force.sums());
+}
+
+TEST_CASE("Contact statistics: a sample of a pass they did not keep is refused", "[accounting][statistics]") {
+  auto sim = hand_built();
+  ContactStatisticsSettings settings = exact_bins();
+  ContactStatistics not_added(settings);
+  sim->step();
+  CHECK_THROWS_WITH(not_added.sample(*sim), Catch::Contains("did not keep the force pass of step 1") &&
+                                                Catch::Contains("add_contact_observer"));
+  settings.schedule = {2, 0.0, 1.0};
+  ContactStatistics every_second(settings);
+  sim->add_contact_observer(every_second);
+  sim->step();  // step 2: kept
+  every_second.observe(*sim);
+  CHECK(every_second.samples() == 1);
+  sim->step();  // step 3: not kept
+  CHECK_THROWS_WITH(every_second.sample(*sim), Catch::Contains("step 3"));
 }

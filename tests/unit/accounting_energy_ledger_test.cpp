@@ -383,12 +383,7 @@ TEST_CASE("Energy ledger: needs no contact records, and refuses a step whose for
   add_bouncing_balls(*sim);
   EnergyLedger unseen;
   sim->step();
-  try {
-    unseen.observe(*sim);
-    FAIL("a ledger that saw no force pass observed a step");
-  } catch (const SimulationError& e) {
-    CHECK_THAT(e.what(), Catch::Contains("add_contact_observer"));
-  }
+  CHECK_THROWS_WITH(unseen.observe(*sim), Catch::Contains("add_contact_observer"));
   {
     EnergyLedger ledger;
     ScopedContactObserver in_pass(*sim, ledger);

@@ -164,10 +164,5 @@ TEST_CASE("Time-step estimate: the force pass's candidates are the fastest impac
   auto sim = ball_on_floor(1.0, 1e-6, Integrator::velocity_verlet, ContactLawSpec{});
   TimestepErrorEstimate unseen;
   sim->step();
-  try {
-    unseen.observe(*sim);
-    FAIL("an estimate that saw no force pass observed a step");
-  } catch (const SimulationError& e) {
-    CHECK_THAT(e.what(), Catch::Contains("add_contact_observer"));
-  }
+  CHECK_THROWS_WITH(unseen.observe(*sim), Catch::Contains("add_contact_observer"));
 }

@@ -12,10 +12,14 @@ using Catch::Matchers::Contains;
 namespace {
 constexpr double radius = 1.5e-3;
 
+/// The guards' error after the next step of `sim`, the last of their run, allowing `fraction` of
+/// the radius.
 std::string overlap_error(Simulation& sim, double fraction) {
+  RunGuards guards({fraction, 0.5, 10}, sim.step_count() + 1);
+  const ScopedContactObserver in_pass(sim, guards);
   sim.step();
   try {
-    check_overlaps(sim, fraction);
+    guards.check(sim, EnergyLedger{}, true);
   } catch (const SimulationError& e) {
     return e.what();
   }
@@ -30,7 +34,8 @@ std::string bounce(Integrator integrator, double dt, int steps) {
   test::add_ball_above_floor(*sim, radius, 1e-3, Vec3::Zero());
   EnergyLedger ledger;
   sim->add_contact_observer(ledger);
-  RunGuards guards({0.3, 0.5, 10});
+  RunGuards guards({0.3, 0.5, 10}, steps);
+  sim->add_contact_observer(guards);
   try {
     for (int s = 1; s <= steps; ++s) {
       sim->step();
@@ -57,6 +62,19 @@ TEST_CASE("Run guards: an overlap deeper than the fraction names the pair, the t
   test::add_floor(*wall);
   test::add_ball_above_floor(*wall, radius, -0.4 * radius, Vec3::Zero());
   CHECK_THAT(overlap_error(*wall, 0.3), Contains("particle id 0 and wall floor"));
+}
+
+TEST_CASE("Run guards: a check of a step whose force pass they did not see is refused", "[stability][guard]") {
+  auto pair = test::one_material({1e-8, Integrator::velocity_verlet, Vec3::Zero(), 0.0}, ContactLawSpec{});
+  test::add_head_on_pair(*pair, radius, 0.0, -0.4 * radius);
+  RunGuards not_added({0.3, 0.5, 10});
+  pair->step();
+  CHECK_THROWS_WITH(not_added.check(*pair, EnergyLedger{}, false),
+                    Contains("did not see the force pass of step 1") && Contains("add_contact_observer"));
+  // Added, but not told that step 2 is the last: its pass was not kept.
+  const ScopedContactObserver in_pass(*pair, not_added);
+  pair->step();
+  CHECK_THROWS_WITH(not_added.check(*pair, EnergyLedger{}, true), Contains("the run's last step"));
 }
 
 TEST_CASE("Run guards: forward Euler pumping energy into bounces is stopped, velocity Verlet is not",

@@ -1,5 +1,9 @@
 #include "dem/accounting/contact_statistics.h"
 
+#include <string>
+
+#include "dem/core/error.h"
+
 namespace dem {
 
 double ContactCounts::per_ball(std::size_t media_balls) const {
@@ -41,30 +45,64 @@ ContactStatistics::ContactStatistics(ContactStatisticsSettings settings)
     blade_normal_force_.emplace("contact_statistics.blade_radius", settings_.blade_radius_edges_m);
 }
 
+void ContactStatistics::start_pass(const Simulation& sim, std::size_t groups) {
+  // The step under way ends at step_count() + 1, one time step after the pass's clock: keep
+  // every pass the schedule may sample (a superset, whatever the round-off of the window's bounds).
+  const SampleSchedule& s = settings_.schedule;
+  const double t = sim.time_s(), dt = sim.settings().time_step_s;
+  keeping_ = (sim.step_count() + 1) % s.every_steps == 0 && t + 2.0 * dt >= s.start_time_s && t <= s.end_time_s;
+  if (!keeping_) return;
+  kept_pass_step_ = sim.step_count();
+  groups_.resize(groups);
+  for (GroupForces& g : groups_) g.count = 0;
+}
+
+void ContactStatistics::observe_group(const Simulation& sim, const ObservedContactGroup& group) {
+  if (!keeping_) return;
+  const ParticleStore& p = sim.particles();
+  using F = ContactField;
+  const double *normal = group.contacts[F::normal_force_N], *tx = group.contacts[F::tangential_force_x],
+               *ty = group.contacts[F::tangential_force_y], *tz = group.contacts[F::tangential_force_z];
+  GroupForces& g = groups_[group.index];
+  if (g.contacts.size() < group.size) g.contacts.resize(group.size);
+  for (std::size_t k = 0; k < group.size; ++k) {
+    const ContactRef& ref = group.refs[k];
+    const ContactKind kind = contact_kind(p, ref);
+    const std::uint32_t blade = p.motion[ref.i] == Motion::prescribed ? ref.i : ref.j;
+    g.contacts[k] = {normal[k], Vec3(tx[k], ty[k], tz[k]).norm(), blade, kind};
+  }
+  g.count = group.size;
+}
+
 void ContactStatistics::sample(const Simulation& sim) {
+  if (!kept_pass_step_ || *kept_pass_step_ + 1 != sim.step_count() || groups_.size() != sim.contact_group_count())
+    throw SimulationError("ContactStatistics: the statistics did not keep the force pass of step " +
+                          std::to_string(sim.step_count()) +
+                          " (they keep the steps their schedule may sample); add them to the simulation "
+                          "(Simulation::add_contact_observer) before the first step");
   const ParticleStore& p = sim.particles();
   ContactCounts counts;
-  sim.for_each_contact([&](const ContactRef& ref, const ContactKinematics&, const ContactResult& r) {
-    const ContactKind kind = contact_kind(p, ref);
-    add(counts, kind);
-    const double normal = r.normal_force_N, tangential = r.tangential_force_N.norm();
-    ForceSums& sums = by_kind_[static_cast<std::size_t>(kind)];
-    ++sums.contacts;
-    sums.normal_N += normal;
-    sums.tangential_N += tangential;
-    normal_force_.add(normal);
-    tangential_force_.add(tangential);
-    if (normal > 0.0) {
-      const double ratio = tangential / normal;
-      force_ratio_.add(ratio);
-      ratio_sum_ += ratio;
-      ++ratio_contacts_;
+  // In group order, each group's contacts in its order: the order of Simulation::for_each_contact,
+  // the same on any number of threads.
+  for (const GroupForces& g : groups_)
+    for (std::size_t k = 0; k < g.count; ++k) {
+      const ContactForces& c = g.contacts[k];
+      add(counts, c.kind);
+      ForceSums& sums = by_kind_[static_cast<std::size_t>(c.kind)];
+      ++sums.contacts;
+      sums.normal_N += c.normal_N;
+      sums.tangential_N += c.tangential_N;
+      normal_force_.add(c.normal_N);
+      tangential_force_.add(c.tangential_N);
+      if (c.normal_N > 0.0) {
+        const double ratio = c.tangential_N / c.normal_N;
+        force_ratio_.add(ratio);
+        ratio_sum_ += ratio;
+        ++ratio_contacts_;
+      }
+      if (blade_normal_force_ && c.kind == ContactKind::ball_blade)
+        blade_normal_force_->add(settings_.axis.radial_distance_m(p.position_m[c.blade_ball]), c.normal_N);
     }
-    if (blade_normal_force_ && kind == ContactKind::ball_blade) {
-      const std::uint32_t blade = p.motion[ref.i] == Motion::prescribed ? ref.i : ref.j;
-      blade_normal_force_->add(settings_.axis.radial_distance_m(p.position_m[blade]), normal);
-    }
-  });
   counts_ += counts;
   contacts_per_ball_sum_ += counts.per_ball(p.integrated_count());
   ++samples_;

@@ -199,21 +199,15 @@ json run_scene(Scene& scene, const RunOptions& options) {
   double next_row_s = out.timeseries_interval_s, next_snapshot_s = out.snapshot_interval_s;
   json warnings = json::array();
   for (const std::string& w : scene.stability.warnings) warnings.push_back(w);
-  RunGuards guards(scene.stability.settings.guards);
+  RunGuards guards(scene.stability.settings.guards, total_steps);
   if (!out.energy_balance)
     warnings.push_back("output.energy_balance = false: no energy ledger, and the run guards do not check for energy "
                        "that appears with no input");
-  // The collision log reads the records of every step; the statistics and the guards those of
-  // the steps they sample. (The ledger and the time-step error estimate read every step's contacts
-  // in the force pass, with no records.) Without collisions, the other steps keep no records and
-  // run as the bare step does (docs/performance.md).
-  const bool records_every_step = out.collisions;
-  // Whether the step that comes next keeps them (its step_count(), and whether it is the last):
-  // at every multiple of the statistics' cadence, before their window too, a superset of the
-  // steps they sample whatever the round-off of the window's bound.
-  auto records_needed = [&](std::uint64_t step_count, bool last_step) {
-    return records_every_step || guards.due(step_count, last_step) || step_count % statistics_schedule.every_steps == 0;
-  };
+  // The ledger, the time-step error estimate, the statistics and the guards read the contacts in
+  // the force pass; only the collision log reads records, of every step. Without it the steps
+  // keep none and run as the bare step does (docs/performance.md).
+  const ScopedContactObserver statistics_in_pass(sim, statistics), guards_in_pass(sim, guards);
+  sim.set_keep_contact_records(out.collisions);
 
   ProgressLine progress(scene.duration_s);
   const auto wall_start = std::chrono::steady_clock::now();
@@ -307,7 +301,6 @@ json run_scene(Scene& scene, const RunOptions& options) {
 
   try {
     for (std::uint64_t step = 1; step <= total_steps; ++step) {
-      sim.set_keep_contact_records(records_needed(sim.step_count() + 1, step == total_steps));
       sim.step();
       if (out.energy_balance) ledger.observe(sim);
       guards.check(sim, ledger, step == total_steps);

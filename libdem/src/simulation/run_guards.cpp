@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "dem/core/error.h"
 #include "dem/simulation/containment.h"
@@ -18,21 +19,49 @@ std::string when(const Simulation& sim) {
 }
 }  // namespace
 
-void check_overlaps(const Simulation& sim, double max_fraction) {
+void RunGuards::start_pass(const Simulation& sim, std::size_t groups) {
+  const std::uint64_t step = sim.step_count() + 1;  // the step under way
+  keeping_ = due(step, step == last_step_);
+  if (!keeping_) return;
+  kept_pass_step_ = sim.step_count();
+  groups_.assign(groups, GroupOverlap{});
+}
+
+void RunGuards::observe_group(const Simulation& sim, const ObservedContactGroup& group) {
+  if (!keeping_) return;
   const ParticleStore& p = sim.particles();
-  sim.for_each_contact([&](const ContactRef& ref, const ContactKinematics& k, const ContactResult&) {
+  const double* overlap = group.contacts[ContactField::overlap_m];
+  for (std::size_t k = 0; k < group.size; ++k) {
+    const ContactRef& ref = group.refs[k];
+    const double radius =
+        ref.wall != ContactRef::no_wall ? p.radius_m[ref.i] : std::min(p.radius_m[ref.i], p.radius_m[ref.j]);
+    if (overlap[k] <= settings_.max_overlap_fraction * radius) continue;  // NaN fails it
+    groups_[group.index].first = DeepOverlap{ref, overlap[k], radius};
+    return;
+  }
+}
+
+void RunGuards::check_overlaps(const Simulation& sim) const {
+  if (!kept_pass_step_ || *kept_pass_step_ + 1 != sim.step_count() || groups_.size() != sim.contact_group_count())
+    throw SimulationError("RunGuards: the guards did not see the force pass of step " +
+                          std::to_string(sim.step_count()) +
+                          "; add them to the simulation (Simulation::add_contact_observer) before the first step, "
+                          "and give them the run's last step");
+  const ParticleStore& p = sim.particles();
+  // The first deep contact in group order: the order of Simulation::for_each_contact.
+  for (const GroupOverlap& g : groups_) {
+    if (!g.first) continue;
+    const auto& [ref, overlap_m, radius] = *g.first;
     const bool wall = ref.wall != ContactRef::no_wall;
-    const double radius = wall ? p.radius_m[ref.i] : std::min(p.radius_m[ref.i], p.radius_m[ref.j]);
-    if (k.overlap_m <= max_fraction * radius) return;
     std::ostringstream os;
     os.precision(4);
     os << "particle id " << p.id[ref.i] << " and " << (wall ? "wall " + sim.walls()[ref.wall]->name()
                                                             : "particle id " + std::to_string(p.id[ref.j]))
-       << " overlap by " << k.overlap_m << " m (" << 100.0 * k.overlap_m / radius << "% of the radius " << radius
-       << " m; the guard allows " << 100.0 * max_fraction << "%) " << when(sim)
+       << " overlap by " << overlap_m << " m (" << 100.0 * overlap_m / radius << "% of the radius " << radius
+       << " m; the guard allows " << 100.0 * settings_.max_overlap_fraction << "%) " << when(sim)
        << ": the time step does not resolve this contact (see dem check; stability.max_overlap_fraction)";
     throw SimulationError(os.str());
-  });
+  }
 }
 
 void check_speeds(const Simulation& sim, double max_speed) {
@@ -86,7 +115,7 @@ void throw_energy_growth(const Simulation& sim, const EnergyBalance& b, double m
 void RunGuards::check(const Simulation& sim, const EnergyLedger& ledger, bool last_step) {
   if (!due(sim.step_count(), last_step)) return;
   check_containment(sim);  // first: a lost or non-finite ball is the more specific diagnosis
-  check_overlaps(sim, settings_.max_overlap_fraction);
+  check_overlaps(sim);
   if (std::isfinite(settings_.max_speed_m_per_s)) check_speeds(sim, settings_.max_speed_m_per_s);
   if (!ledger.started()) return;
   const EnergyBalance balance = ledger.total();

@@ -2,6 +2,8 @@
 // Contact statistics of the stirred-mill case, averaged over sampled force evaluations: counts
 // by kind, contacts per ball, mean and distribution of the normal and tangential force and of
 // their ratio, and the normal force on the blade balls against their distance from the axis.
+// The statistics read the contacts in the force pass (a ContactPassObserver), so a run that
+// samples them needs no contact records.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -11,6 +13,7 @@
 #include "dem/accounting/histogram.h"
 #include "dem/accounting/sample_schedule.h"
 #include "dem/accounting/stirrer_axis.h"
+#include "dem/simulation/contact_pass_observer.h"
 #include "dem/simulation/simulation.h"
 
 namespace dem {
@@ -31,7 +34,7 @@ struct ContactCounts {
   double per_ball(std::size_t media_balls) const;
 };
 
-/// Contacts of the simulation's last force evaluation.
+/// Contacts of the simulation's last force evaluation (from its contact records).
 ContactCounts count_contacts(const Simulation& sim);
 
 struct ContactStatisticsSettings {
@@ -44,18 +47,24 @@ struct ContactStatisticsSettings {
   std::vector<double> blade_radius_edges_m;
 };
 
-class ContactStatistics {
+class ContactStatistics final : public ContactPassObserver {
  public:
   /// Throws InputError naming the field on bad edges or schedule.
   explicit ContactStatistics(ContactStatisticsSettings settings);
 
-  /// Samples the last force evaluation when the schedule says so.
+  /// Add the statistics to the simulation before the first step (Simulation::add_contact_observer)
+  /// and call this after every step: samples the step's force pass when the schedule says so.
   void observe(const Simulation& sim) {
     if (settings_.schedule.due(sim)) sample(sim);
   }
-  /// Samples the last force evaluation unconditionally.
+  /// Samples the last step's force pass, which the statistics keep for every step whose count is
+  /// a multiple of schedule.every_steps and that may end inside the window. Throws
+  /// SimulationError when they did not keep it.
   void sample(const Simulation& sim);
   void clear();
+  /// The force pass's part (ContactPassObserver): each group's contacts, on the steps above.
+  void start_pass(const Simulation& sim, std::size_t groups) override;
+  void observe_group(const Simulation& sim, const ObservedContactGroup& group) override;
 
   const ContactStatisticsSettings& settings() const { return settings_; }
   std::uint64_t samples() const { return samples_; }
@@ -91,6 +100,20 @@ class ContactStatistics {
     double mean_tangential_N() const { return contacts ? tangential_N / contacts : 0.0; }
   };
   ForceSums all_kinds() const;
+  /// What a sample needs of one contact, kept in the pass (24 B, against a record's 232).
+  struct ContactForces {
+    double normal_N, tangential_N;
+    std::uint32_t blade_ball;  ///< the blade's ball of a ball-blade contact
+    ContactKind kind;
+  };
+  /// By contact group of the last force pass kept (on cache lines of their own: threads).
+  struct alignas(64) GroupForces {
+    std::vector<ContactForces> contacts;  ///< [0, count) hold the pass's; kept between passes
+    std::size_t count = 0;
+  };
+  std::vector<GroupForces> groups_;
+  std::optional<std::uint64_t> kept_pass_step_;  ///< step_count() during the last pass kept
+  bool keeping_ = false;                         ///< whether the pass under way is kept
 
   ContactStatisticsSettings settings_;
   std::uint64_t samples_ = 0;

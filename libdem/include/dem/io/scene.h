@@ -18,8 +18,9 @@ struct OutputSettings {
   bool collisions = false;
   /// The energy ledger (summary.json's energy, the time series' energy columns, the run guard's
   /// energy check) and the run's time-step error estimate: each reads every contact of every
-  /// step. Without them and without collisions the driver keeps the contact records only on the
-  /// steps that sample statistics or check the guards (docs/performance.md, "Fourteenth session").
+  /// step in the force pass, and costs the driver about 0.32 and 0.04 of the bare step's time
+  /// (docs/performance.md, "Fifteenth and sixteenth sessions"). Only collisions keep the
+  /// contact records.
   bool energy_balance = true;
   bool timestep_error = true;
   double timeseries_interval_s = 0.0;  ///< 0: every 1/200 of the duration

@@ -4,7 +4,7 @@
 // thread that evaluated it, while the group is still in that core's cache. Such an observer needs
 // no contact records (SimulationSettings::keep_contact_records), which cost the pass about a
 // tenth of its time and the reader a second trip through memory (docs/performance.md,
-// "Fifteenth session"). One virtual call per group, none per contact.
+// "Fifteenth and sixteenth sessions"). One virtual call per group, none per contact.
 #include <cstddef>
 
 #include "dem/contact/contact_batch.h"

@@ -69,10 +69,11 @@ struct SimulationSettings {
   /// each) for for_each_contact. With false, each thread evaluates its contacts in one scratch
   /// batch reused work item after work item, so they are never written back to memory, and only
   /// contact_totals() remains: for runs that read no per-contact data after the step, or read it
-  /// in the pass (ContactPassObserver: the energy ledger, the time-step error estimate)
-  /// (docs/performance.md, "Contact records"). Records are a choice per force evaluation: a pass without them keeps the memory
-  /// of the last records for the next pass that keeps them (a caller that reads them every few
-  /// steps, as the driver's contact statistics, does not allocate them anew each time).
+  /// in the pass (ContactPassObserver: the energy ledger, the time-step error estimate, the
+  /// contact statistics, the run guards) (docs/performance.md, "Contact records"). Records are a
+  /// choice per force evaluation: a pass without them keeps the memory of the last records for
+  /// the next pass that keeps them (a caller that reads them every few steps does not allocate
+  /// them anew each time).
   bool keep_contact_records = true;
 };
 
