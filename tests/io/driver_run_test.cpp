@@ -115,6 +115,14 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
   // The reference case's loads fit their grids from the first pass on (exact force sums), at a
   // unit far below any force of the run (the weight of a ball is 5.5e-4 N).
   CHECK(summary["run"]["steps_with_inexact_force_sums"] == 0);
+  // Heap bytes per ball: the simulation's own, and the observers', which hold at least the
+  // ledger's 52 B kick term for every contact of the last pass.
+  const double balls = double(scene.simulation->particles().size());
+  const ContactTotals& last_pass = scene.simulation->contact_totals();
+  CHECK(summary["run"]["memory_bytes_per_ball"]["simulation"] == double(scene.simulation->memory_bytes()) / balls);
+  CHECK(summary["run"]["memory_bytes_per_ball"]["observers"].get<double>() * balls >=
+        52.0 * double(last_pass.pair_contacts + last_pass.wall_contacts));
+  CHECK(last_pass.pair_contacts > 500);  // the falling charge, 4 ms in
   CHECK(summary["run"]["force_sum_unit_N"] == scene.simulation->force_sum_grid().unit());
   CHECK(summary["run"]["force_sum_unit_N"] > 0.0);
   CHECK(summary["run"]["force_sum_unit_N"] < 1e-9);

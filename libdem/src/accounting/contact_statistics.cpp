@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 
 namespace dem {
@@ -45,6 +46,15 @@ ContactStatistics::ContactStatistics(ContactStatisticsSettings settings)
     blade_normal_force_.emplace("contact_statistics.blade_radius", settings_.blade_radius_edges_m);
 }
 
+std::size_t ContactStatistics::memory_bytes() const {
+  std::size_t bytes = heap_bytes(groups_);
+  for (const GroupForces& g : groups_) bytes += heap_bytes(g.contacts);
+  auto histogram_bytes = [](const Histogram& h) { return heap_bytes(h.edges()) + heap_bytes(h.counts()) + heap_bytes(h.sums()); };
+  bytes += histogram_bytes(normal_force_) + histogram_bytes(tangential_force_) + histogram_bytes(force_ratio_);
+  if (blade_normal_force_) bytes += histogram_bytes(*blade_normal_force_);
+  return bytes;
+}
+
 void ContactStatistics::start_pass(const Simulation& sim, std::size_t groups) {
   // The step under way ends at step_count() + 1, one time step after the pass's clock: keep
   // every pass the schedule may sample (a superset, whatever the round-off of the window's bounds).
@@ -64,6 +74,7 @@ void ContactStatistics::observe_group(const Simulation& sim, const ObservedConta
   const double *normal = group.contacts[F::normal_force_N], *tx = group.contacts[F::tangential_force_x],
                *ty = group.contacts[F::tangential_force_y], *tz = group.contacts[F::tangential_force_z];
   GroupForces& g = groups_[group.index];
+  fit_room_with_headroom(g.contacts, group.size);  // as the ledger's kick terms
   if (g.contacts.size() < group.size) g.contacts.resize(group.size);
   for (std::size_t k = 0; k < group.size; ++k) {
     const ContactRef& ref = group.refs[k];

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <string>
 
+#include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 #include "dem/core/independent_iterations.h"
 #include "dem/core/parts_on_threads.h"
@@ -185,6 +186,14 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   return s;
 }
 
+std::size_t EnergyLedger::memory_bytes() const {
+  std::size_t bytes = heap_bytes(previous_prescribed_) + heap_bytes(current_prescribed_) + heap_bytes(particle_sums_) +
+                      heap_bytes(velocity_kick_m_per_s_) + heap_bytes(spin_kick_rad_per_s_) + heap_bytes(groups_) +
+                      heap_bytes(contact_sums_);
+  for (const GroupPart& part : groups_) bytes += heap_bytes(part.kick_terms);
+  return bytes;
+}
+
 void EnergyLedger::start_pass(const Simulation& sim, std::size_t groups) {
   pass_step_ = sim.step_count();
   groups_.resize(groups);
@@ -218,6 +227,10 @@ void EnergyLedger::observe_group(const Simulation& sim, const ObservedContactGro
                *friction = c[F::friction_power_W];
   const auto no_kick = static_cast<std::uint32_t>(sim.particles().size());
   GroupPart& part = groups_[group.index];
+  // Room for this pass's contacts, and not over 1.25 times more: a group's contacts move to
+  // others at the rebuilds, and a vector grown by doubling kept twice the terms (the reference
+  // mill's driver held 2.1 MB of room for 1.0 MB of terms).
+  fit_room_with_headroom(part.kick_terms, group.size);
   if (part.kick_terms.size() < group.size) part.kick_terms.resize(group.size);
   KickTerm* terms = part.kick_terms.data();
   std::size_t kept = 0;

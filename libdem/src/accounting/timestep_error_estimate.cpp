@@ -7,6 +7,7 @@
 
 #include "dem/contact/contact_law_registry.h"
 #include "dem/contact/hertz_impact.h"
+#include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 
 namespace dem {
@@ -51,6 +52,10 @@ double TimestepErrorReport::contact_duration_relative_error() const {
 
 double TimestepErrorReport::restitution_error() const {
   return at_run_step && converged ? at_run_step->restitution - converged->restitution : nan;
+}
+
+std::size_t TimestepErrorEstimate::memory_bytes() const {
+  return heap_bytes(candidates_) + heap_bytes(group_candidates_);
 }
 
 void TimestepErrorEstimate::start_pass(const Simulation& sim, std::size_t groups) {

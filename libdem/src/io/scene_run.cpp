@@ -223,6 +223,11 @@ json run_scene(Scene& scene, const RunOptions& options) {
                 {"particle_steps_per_s", wall_s > 0 ? p.size() * double(sim.step_count()) / wall_s : 0.0},
                 {"neighbour_rebuilds", sim.neighbours().rebuild_count()},
                 {"threads", sim.threads_used()},
+                {"memory_bytes_per_ball",
+                 {{"simulation", double(sim.memory_bytes()) / double(p.size())},
+                  {"observers", double(ledger.memory_bytes() + timestep_error.memory_bytes() + statistics.memory_bytes() +
+                                       guards.memory_bytes()) /
+                                    double(p.size())}}},
                 {"force_pass_on_threads_s", sim.thread_waits().force_pass_s},
                 {"barrier_wait_s", sim.thread_waits().barrier_wait_s},
                 {"force_sum_unit_N", sim.force_sum_grid().unit()},

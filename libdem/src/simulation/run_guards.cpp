@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 #include "dem/simulation/containment.h"
 
@@ -18,6 +19,8 @@ std::string when(const Simulation& sim) {
   return os.str();
 }
 }  // namespace
+
+std::size_t RunGuards::memory_bytes() const { return heap_bytes(groups_); }
 
 void RunGuards::start_pass(const Simulation& sim, std::size_t groups) {
   const std::uint64_t step = sim.step_count() + 1;  // the step under way

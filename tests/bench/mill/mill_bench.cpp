@@ -12,10 +12,10 @@
 // --write-state F write the media's final state (final_state.csv format)
 // --driver DIR    run the whole `dem run` driver (the scene's observers and outputs, into DIR;
 //                 --set output.energy_balance=false etc. turn them off) instead of bare
-//                 Simulation::step() calls
+//                 Simulation::step() calls; adds the observers' heap bytes per ball
 // --contact-records  keep every step's contact records (SimulationSettings::keep_contact_records;
-//                 the driver does when an observer reads every step's contacts, its energy
-//                 ledger by default); without it the bare steps keep none, as nothing reads them
+//                 the driver does only with output.collisions); without it the bare steps keep
+//                 none, as nothing reads them
 // --balance-by-time  split the force pass by the threads' measured speed
 //                 (SimulationSettings::balance_threads_by_time; the same trajectory, the wall
 //                 contacts' totals to round-off)
@@ -138,6 +138,7 @@ int run(const Options& o) {
 
   const auto start = Clock::now();
   auto split_time = start;
+  double driver_observer_bytes_per_ball = 0.0;
   if (o.speedup_blocks > 0) {
     sim.step();  // the first neighbour build, outside the blocks
     const dem::bench::MachineCeiling ceiling(sim.memory_bytes());
@@ -157,7 +158,8 @@ int run(const Options& o) {
     if (one_thread_s.empty()) throw dem::InputError("--steps must be more than 2 x --speedup-blocks");
     sim.set_thread_count(o.threads);
   } else if (!o.driver_dir.empty()) {
-    dem::io::run_scene(scene, {o.driver_dir, false});
+    driver_observer_bytes_per_ball =
+        dem::io::run_scene(scene, {o.driver_dir, false})["run"]["memory_bytes_per_ball"]["observers"].get<double>();
   } else {
     for (long long s = 1; s <= steps; ++s) {
       sim.step();
@@ -186,6 +188,7 @@ int run(const Options& o) {
       double(sim.neighbours().memory_bytes()) / double(n), 1024.0 * double(peak_kB) / double(n),
       sim.thread_waits().force_pass_s, fmt::join(sim.thread_waits().barrier_wait_s, ", "),
       sim.steps_with_inexact_sums());
+  if (!o.driver_dir.empty()) json += fmt::format(", \"driver_observer_bytes_per_ball\": {:.1f}", driver_observer_bytes_per_ball);
   if (o.split_at > 0 && o.split_at < steps && o.driver_dir.empty()) {
     const double first_s = std::chrono::duration<double>(split_time - start).count();
     const double second_s = wall_s - first_s;

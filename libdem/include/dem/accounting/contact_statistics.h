@@ -65,6 +65,8 @@ class ContactStatistics final : public ContactPassObserver {
   /// The force pass's part (ContactPassObserver): each group's contacts, on the steps above.
   void start_pass(const Simulation& sim, std::size_t groups) override;
   void observe_group(const Simulation& sim, const ObservedContactGroup& group) override;
+  /// Heap bytes of its buffers (24 B per contact of the passes kept) and histograms.
+  std::size_t memory_bytes() const;
 
   const ContactStatisticsSettings& settings() const { return settings_; }
   std::uint64_t samples() const { return samples_; }

@@ -70,6 +70,9 @@ class EnergyLedger final : public ContactPassObserver {
   /// and what observe() needs of each contact for the half kicks' terms.
   void start_pass(const Simulation& sim, std::size_t groups) override;
   void observe_group(const Simulation& sim, const ObservedContactGroup& group) override;
+  /// Heap bytes of its buffers: the kick terms (52 B per contact), the half kicks (24 B per body)
+  /// and the per-group sums.
+  std::size_t memory_bytes() const;
 
   /// Whether the balance has a start (the first sample is taken one step later for Euler schemes).
   bool started() const { return first_.has_value(); }

@@ -55,6 +55,8 @@ class TimestepErrorEstimate final : public ContactPassObserver {
   /// The force pass's part (ContactPassObserver): each contact group's best candidate.
   void start_pass(const Simulation& sim, std::size_t groups) override;
   void observe_group(const Simulation& sim, const ObservedContactGroup& group) override;
+  /// Heap bytes of its buffers (a candidate per contact group and per interaction).
+  std::size_t memory_bytes() const;
   /// The contact with the shortest contact time so far, nothing before any approaching contact.
   std::optional<FastestImpact> fastest(const Simulation& sim) const;
   /// The report for the fastest impact (runs the two isolated impacts: a few thousand steps of

@@ -61,6 +61,8 @@ class RunGuards final : public ContactPassObserver {
   /// The force pass's part (ContactPassObserver): each group's first deep overlap, on due steps.
   void start_pass(const Simulation& simulation, std::size_t groups) override;
   void observe_group(const Simulation& simulation, const ObservedContactGroup& group) override;
+  /// Heap bytes of its buffers (one slot per contact group).
+  std::size_t memory_bytes() const;
 
  private:
   void check_overlaps(const Simulation& simulation) const;
