@@ -199,7 +199,7 @@ json run_scene(Scene& scene, const RunOptions& options) {
   double next_row_s = out.timeseries_interval_s, next_snapshot_s = out.snapshot_interval_s;
   json warnings = json::array();
   for (const std::string& w : scene.stability.warnings) warnings.push_back(w);
-  RunGuards guards(scene.stability.settings.guards, total_steps);
+  RunGuards guards(scene.stability.settings.guards, sim.step_count() + total_steps);  // counted as step_count()
   if (!out.energy_balance)
     warnings.push_back("output.energy_balance = false: no energy ledger, and the run guards do not check for energy "
                        "that appears with no input");
