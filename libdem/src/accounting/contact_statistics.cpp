@@ -1,9 +1,6 @@
 #include "dem/accounting/contact_statistics.h"
 
-#include <string>
-
 #include "dem/core/buffer_room.h"
-#include "dem/core/error.h"
 
 namespace dem {
 
@@ -86,11 +83,9 @@ void ContactStatistics::observe_group(const Simulation& sim, const ObservedConta
 }
 
 void ContactStatistics::sample(const Simulation& sim) {
-  if (!kept_pass_step_ || *kept_pass_step_ + 1 != sim.step_count() || groups_.size() != sim.contact_group_count())
-    throw SimulationError("ContactStatistics: the statistics did not keep the force pass of step " +
-                          std::to_string(sim.step_count()) +
-                          " (they keep the steps their schedule may sample); add them to the simulation "
-                          "(Simulation::add_contact_observer) before the first step");
+  require_pass_of_last_step(sim, kept_pass_step_, groups_.size(), "ContactStatistics: the statistics did not keep",
+                            " (they keep the steps their schedule may sample); add them to the simulation "
+                            "(Simulation::add_contact_observer) before the first step");
   const ParticleStore& p = sim.particles();
   ContactCounts counts;
   // In group order, each group's contacts in its order: the order of Simulation::for_each_contact,

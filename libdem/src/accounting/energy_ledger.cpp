@@ -69,10 +69,8 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   const ParticleStore& p = sim.particles();
   const Vec3& g = sim.settings().gravity_m_per_s2;
   const int threads = sim.threads_used();
-  if (!pass_step_ || *pass_step_ + 1 != sim.step_count() || groups_.size() != sim.contact_group_count())
-    throw SimulationError("EnergyLedger: the ledger did not see the force pass of step " +
-                          std::to_string(sim.step_count()) +
-                          "; add it to the simulation (Simulation::add_contact_observer) before the first step");
+  require_pass_of_last_step(sim, pass_step_, groups_.size(), "EnergyLedger: the ledger did not see",
+                            "; add it to the simulation (Simulation::add_contact_observer) before the first step");
   const bool verlet = sim.settings().integrator == Integrator::velocity_verlet;
   const double half_dt = 0.5 * sim.settings().time_step_s;
   particle_sums_.assign((p.size() + particles_per_block - 1) / particles_per_block, ParticleSums{});

@@ -110,10 +110,8 @@ void TimestepErrorEstimate::observe_group(const Simulation& sim, const ObservedC
 
 void TimestepErrorEstimate::observe(const Simulation& sim) {
   if (sim.step_count() == 0) return;
-  if (!pass_step_ || *pass_step_ + 1 != sim.step_count())
-    throw SimulationError("TimestepErrorEstimate: the estimate did not see the force pass of step " +
-                          std::to_string(sim.step_count()) +
-                          "; add it to the simulation (Simulation::add_contact_observer) before the first step");
+  require_pass_of_last_step(sim, pass_step_, group_candidates_.size(), "TimestepErrorEstimate: the estimate did not see",
+                            "; add it to the simulation (Simulation::add_contact_observer) before the first step");
   if (candidates_.size() != sim.interactions().size()) candidates_.resize(sim.interactions().size());
   // The groups' candidates in group order: a candidate replaces only a larger key, so the first
   // smallest in contact order wins, as in one loop, on any number of threads.

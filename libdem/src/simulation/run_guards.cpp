@@ -45,11 +45,9 @@ void RunGuards::observe_group(const Simulation& sim, const ObservedContactGroup&
 }
 
 void RunGuards::check_overlaps(const Simulation& sim) const {
-  if (!kept_pass_step_ || *kept_pass_step_ + 1 != sim.step_count() || groups_.size() != sim.contact_group_count())
-    throw SimulationError("RunGuards: the guards did not see the force pass of step " +
-                          std::to_string(sim.step_count()) +
-                          "; add them to the simulation (Simulation::add_contact_observer) before the first step, "
-                          "and give them the run's last step");
+  require_pass_of_last_step(sim, kept_pass_step_, groups_.size(), "RunGuards: the guards did not see",
+                            "; add them to the simulation (Simulation::add_contact_observer) before the first step, "
+                            "and give them the run's last step");
   const ParticleStore& p = sim.particles();
   // The first deep contact in group order: the order of Simulation::for_each_contact.
   for (const GroupOverlap& g : groups_) {

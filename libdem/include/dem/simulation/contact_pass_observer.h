@@ -6,6 +6,9 @@
 // tenth of its time and the reader a second trip through memory (docs/performance.md,
 // "Fifteenth and sixteenth sessions"). One virtual call per group, none per contact.
 #include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string_view>
 
 #include "dem/contact/contact_batch.h"
 #include "dem/simulation/simulation.h"
@@ -33,6 +36,12 @@ class ContactPassObserver {
   /// torques are being summed.
   virtual void observe_group(const Simulation& sim, const ObservedContactGroup& group) = 0;
 };
+
+/// For an observer's after-step read: throws SimulationError "<missed> the force pass of step
+/// N<remedy>" unless its last pass, begun at step_count() == pass_step over `groups` groups, is
+/// the pass of the step the simulation has just made.
+void require_pass_of_last_step(const Simulation& sim, const std::optional<std::uint64_t>& pass_step,
+                               std::size_t groups, std::string_view missed, std::string_view remedy);
 
 /// Adds an observer to a simulation for the scope's lifetime (declare it after both).
 class ScopedContactObserver {
