@@ -11,7 +11,8 @@ same dense state, with the same neighbour skin (--skin, default the deck's 0.6 m
 (examples/stirred_mill.json). Each repetition runs every case once, in an order that rotates
 from one repetition to the next; the table gives medians over the repetitions and the ratios of
 medians. Timed: LIGGGHTS' "Loop time" and dem_mill_bench's wall time of its steps (neither
-includes reading the input).
+includes reading the input; for the driver, the time of its step loop, summary.json's
+run.loop_wall_time_s, without the setup and the final state and summary written after it).
 
 The dense state: the media after 0.1 s of the libdem Hertz-Mindlin run from the case's lattice
 (--settle-steps, default 50000 steps; or --state FILE, a final_state.csv). At 300 rpm the blades

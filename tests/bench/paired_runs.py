@@ -10,23 +10,29 @@ the two ratios B/A of a swapped pair cancels the cores' difference, and both bui
 phase. (Both share the memory bandwidth while they run: a figure for one build alone, from a
 quiet machine, is the other scripts' job.)
 
-  tests/bench/paired_runs.py BENCH_A BENCH_B SCENE.json [--state CSV] [--steps N] [--pairs P]
+  tests/bench/paired_runs.py BENCH_A BENCH_B SCENE.json [--state CSV] [--steps N] [--pairs P] [--driver]
 
-BENCH_A and BENCH_B are dem_mill_bench executables. Prints each run's wall time of the steps and
-the median over the pairs of B/A (below 1: B is faster).
+BENCH_A and BENCH_B are dem_mill_bench executables; --driver times the driver's step loop with
+the scene's outputs (dem_mill_bench --driver, each build writing into a temporary directory of
+its own). Prints each run's wall time of the steps and the median over the pairs of B/A (below 1:
+B is faster).
 """
 import argparse
 import json
 import math
+import os
 import statistics
 import subprocess
 import sys
+import tempfile
 
 
-def start(bench, core, args):
+def start(bench, core, args, driver_dir):
     cmd = ["taskset", "-c", str(core), bench, args.scene, "--threads", "1", "--steps", str(args.steps)]
     if args.state:
         cmd += ["--state", args.state]
+    if driver_dir:
+        cmd += ["--driver", driver_dir]
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
@@ -45,15 +51,22 @@ def main():
     ap.add_argument("--state", help="a final_state.csv to start from (dem_mill_bench --state)")
     ap.add_argument("--steps", type=int, default=1000)
     ap.add_argument("--pairs", type=int, default=4, help="pairs of runs (each pair swaps the cores once)")
+    ap.add_argument("--driver", action="store_true", help="time the driver's loop, outputs and all")
     args = ap.parse_args()
     if args.pairs < 1:
         sys.exit(f"--pairs = {args.pairs}: must be >= 1")
 
+    with tempfile.TemporaryDirectory(prefix="paired_runs_") as out:
+        dir_a, dir_b = (os.path.join(out, name) if args.driver else None for name in ("a", "b"))
+        run_pairs(args, dir_a, dir_b)
+
+
+def run_pairs(args, dir_a, dir_b):
     ratios = []
     for rep in range(2 * args.pairs):
         core_a = rep % 2
-        a = start(args.bench_a, core_a, args)
-        b = start(args.bench_b, 1 - core_a, args)
+        a = start(args.bench_a, core_a, args, dir_a)
+        b = start(args.bench_b, 1 - core_a, args, dir_b)
         ta, tb = wall_s(a, args.bench_a), wall_s(b, args.bench_b)
         ratios.append(tb / ta)
         print(f"run {rep + 1}: A on core {core_a} {ta:.4f} s, B on core {1 - core_a} {tb:.4f} s, B/A {tb / ta:.3f}",

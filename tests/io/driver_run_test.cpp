@@ -111,6 +111,11 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
   CHECK(summary["run"]["threads"] >= 1);
   CHECK(summary["run"]["threads"] <= scene.simulation->thread_count());
   CHECK(summary["run"]["force_pass_on_threads_s"] == scene.simulation->thread_waits().force_pass_s);
+  // The step loop's time is part of the run's, which adds the final state and the summary; the
+  // force passes run within it.
+  CHECK(summary["run"]["loop_wall_time_s"].get<double>() > 0.0);
+  CHECK(summary["run"]["loop_wall_time_s"].get<double>() < summary["run"]["wall_time_s"].get<double>());
+  CHECK(summary["run"]["force_pass_on_threads_s"].get<double>() <= summary["run"]["loop_wall_time_s"].get<double>());
   CHECK(summary["run"]["barrier_wait_s"].size() == scene.simulation->thread_waits().barrier_wait_s.size());
   // The reference case's loads fit their grids from the first pass on (exact force sums), at a
   // unit far below any force of the run (the weight of a ball is 5.5e-4 N).

@@ -207,10 +207,14 @@ TEST_CASE("Layer velocity: a ball turning with a blade about a shifted, tilted a
 
 TEST_CASE("Histogram: every value lands in the bin of the binary search, on even and uneven edges",
           "[accounting][statistics]") {
-  // The histogram guesses the bin from the spacing of its edges; the reference is bin_index's
-  // binary search. Values at the edges, one ulp either side, and spread over the range.
-  const std::vector<std::vector<double>> edge_sets{log_edges(1e-5, 1e2, 70), linear_edges(0.0, 1.0, 50),
-                                                   linear_edges(-3.0, 7.0, 1), {0.0, 0.1, 0.5, 0.51, 3.0, 10.0}};
+  // The histogram guesses the bin from the spacing of its edges (for log spacing from a rough
+  // log2 of the value's bits); the reference is bin_index's binary search. Values at the edges,
+  // one ulp either side, and spread over the range: the contact statistics' edges, 100 bins a
+  // decade over 16 decades, and edges that start among the subnormal numbers (where the rough
+  // log2 is wrong and only the correction finds the bin).
+  const std::vector<std::vector<double>> edge_sets{log_edges(1e-5, 1e2, 70),       linear_edges(0.0, 1.0, 50),
+                                                   linear_edges(-3.0, 7.0, 1),     {0.0, 0.1, 0.5, 0.51, 3.0, 10.0},
+                                                   log_edges(1e-8, 1e8, 1600),     log_edges(4e-320, 1e-300, 12)};
   std::mt19937 rng(3);
   for (const std::vector<double>& edges : edge_sets) {
     std::vector<double> xs{edges.front() - 1.0, edges.back() + 1.0, std::nan("")};

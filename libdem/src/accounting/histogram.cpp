@@ -1,7 +1,9 @@
 #include "dem/accounting/histogram.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <sstream>
 
@@ -17,6 +19,15 @@ void check_range(double lower, double upper, std::size_t bins, bool positive) {
        << (positive ? "0 < lower < upper" : "lower < upper");
     throw InputError(os.str());
   }
+}
+// log2(x) of a positive, normal x to within about 0.01: the exponent's bits and a parabola
+// through the mantissa's ends and middle. Only a first guess of a bin (Histogram::bin_inside):
+// std::log took a third of the contact statistics' sample.
+double rough_log2(double x) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  const double exponent = double(static_cast<int>(bits >> 52) - 1023);
+  const double t = std::bit_cast<double>((bits & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull) - 1.0;  // [0, 1)
+  return exponent + t * (1.3465 - 0.3465 * t);
 }
 }  // namespace
 
@@ -72,13 +83,15 @@ Histogram::Histogram(std::string name, std::vector<double> edges) : name_(std::m
   const double lower = edges_.front();
   if (even([](double e) { return e; }))
     spacing_ = Spacing::linear;
-  else if (lower > 0.0 && even([lower](double e) { return std::log(e / lower); }))
+  else if (lower > 0.0 && even([lower](double e) { return std::log2(e / lower); })) {
     spacing_ = Spacing::logarithmic;
+    log2_lower_ = std::log2(lower);
+  }
 }
 
 std::size_t Histogram::bin_inside(double x) const {
   if (spacing_ == Spacing::uneven) return *bin_index(edges_, x);  // binary search
-  const double guess = (spacing_ == Spacing::linear ? x - edges_.front() : std::log(x / edges_.front())) * bins_per_unit_;
+  const double guess = (spacing_ == Spacing::linear ? x - edges_.front() : rough_log2(x) - log2_lower_) * bins_per_unit_;
   const std::size_t last = edges_.size() - 2;
   std::size_t b = std::min(static_cast<std::size_t>(std::max(guess, 0.0)), last);
   while (b > 0 && x < edges_[b]) --b;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -210,14 +211,21 @@ json run_scene(Scene& scene, const RunOptions& options) {
   sim.set_keep_contact_records(out.collisions);
 
   ProgressLine progress(scene.duration_s);
-  const auto wall_start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
+  // The end of the step loop (the steps, their observers, the time-series rows and snapshots):
+  // the run less the final state and summary written after it, as LIGGGHTS' "Loop time" is.
+  std::optional<Clock::time_point> loop_end;
   auto summary = [&](const std::string& error) {
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const auto now = Clock::now();
+    const double wall_s = std::chrono::duration<double>(now - wall_start).count();
+    const double loop_s = std::chrono::duration<double>(loop_end.value_or(now) - wall_start).count();
     json s;
     s["scene"] = scene.resolved;
     s["run"] = {{"steps", sim.step_count()},
                 {"simulated_time_s", sim.time_s()},
                 {"wall_time_s", wall_s},
+                {"loop_wall_time_s", loop_s},
                 {"particles", p.size()},
                 {"integrated_particles", p.integrated_count()},
                 {"particle_steps_per_s", wall_s > 0 ? p.size() * double(sim.step_count()) / wall_s : 0.0},
@@ -359,6 +367,7 @@ json run_scene(Scene& scene, const RunOptions& options) {
       if (options.show_progress) progress.update(t, sim.step_count());
     }
   } catch (const SimulationError& e) {
+    loop_end = Clock::now();
     progress.finish(sim.time_s(), sim.step_count());
     write_final_state();
     if (collisions) {
@@ -368,6 +377,7 @@ json run_scene(Scene& scene, const RunOptions& options) {
     summary(e.what());
     throw;
   }
+  loop_end = Clock::now();
   progress.finish(sim.time_s(), sim.step_count());
   write_final_state();
   if (collisions) {

@@ -12,7 +12,10 @@
 // --write-state F write the media's final state (final_state.csv format)
 // --driver DIR    run the whole `dem run` driver (the scene's observers and outputs, into DIR;
 //                 --set output.energy_balance=false etc. turn them off) instead of bare
-//                 Simulation::step() calls; adds the observers' heap bytes per ball
+//                 Simulation::step() calls; wall_s is then its step loop (summary.json's
+//                 run.loop_wall_time_s: observers, time-series rows and snapshots in, the setup and
+//                 the final state and summary out, as in LIGGGHTS' "Loop time"), driver_call_wall_s
+//                 the whole call; adds the observers' heap bytes per ball
 // --contact-records  keep every step's contact records (SimulationSettings::keep_contact_records;
 //                 the driver does only with output.collisions); without it the bare steps keep
 //                 none, as nothing reads them
@@ -138,7 +141,7 @@ int run(const Options& o) {
 
   const auto start = Clock::now();
   auto split_time = start;
-  double driver_observer_bytes_per_ball = 0.0;
+  double driver_observer_bytes_per_ball = 0.0, driver_loop_s = 0.0;
   if (o.speedup_blocks > 0) {
     sim.step();  // the first neighbour build, outside the blocks
     const dem::bench::MachineCeiling ceiling(sim.memory_bytes());
@@ -158,8 +161,9 @@ int run(const Options& o) {
     if (one_thread_s.empty()) throw dem::InputError("--steps must be more than 2 x --speedup-blocks");
     sim.set_thread_count(o.threads);
   } else if (!o.driver_dir.empty()) {
-    driver_observer_bytes_per_ball =
-        dem::io::run_scene(scene, {o.driver_dir, false})["run"]["memory_bytes_per_ball"]["observers"].get<double>();
+    const nlohmann::json run = dem::io::run_scene(scene, {o.driver_dir, false})["run"];
+    driver_observer_bytes_per_ball = run["memory_bytes_per_ball"]["observers"].get<double>();
+    driver_loop_s = run["loop_wall_time_s"].get<double>();
   } else {
     for (long long s = 1; s <= steps; ++s) {
       sim.step();
@@ -167,7 +171,8 @@ int run(const Options& o) {
     }
   }
   const auto end = Clock::now();
-  const double wall_s = std::chrono::duration<double>(end - start).count();
+  const double call_s = std::chrono::duration<double>(end - start).count();
+  const double wall_s = o.driver_dir.empty() ? call_s : driver_loop_s;
   if (!o.state_out.empty()) dem::write_state_csv(o.state_out, sim.particles(), true);
 
   const auto [peak_kB, now_kB] = resident_kB();
@@ -188,7 +193,9 @@ int run(const Options& o) {
       double(sim.neighbours().memory_bytes()) / double(n), 1024.0 * double(peak_kB) / double(n),
       sim.thread_waits().force_pass_s, fmt::join(sim.thread_waits().barrier_wait_s, ", "),
       sim.steps_with_inexact_sums());
-  if (!o.driver_dir.empty()) json += fmt::format(", \"driver_observer_bytes_per_ball\": {:.1f}", driver_observer_bytes_per_ball);
+  if (!o.driver_dir.empty())
+    json += fmt::format(", \"driver_observer_bytes_per_ball\": {:.1f}, \"driver_call_wall_s\": {:.6g}",
+                        driver_observer_bytes_per_ball, call_s);
   if (o.split_at > 0 && o.split_at < steps && o.driver_dir.empty()) {
     const double first_s = std::chrono::duration<double>(split_time - start).count();
     const double second_s = wall_s - first_s;

@@ -52,7 +52,8 @@ class Histogram {
   std::string name_;
   std::vector<double> edges_;
   enum class Spacing { uneven, linear, logarithmic } spacing_ = Spacing::uneven;
-  double bins_per_unit_ = 0.0;  ///< per unit of x - edges.front(), or of log(x / edges.front())
+  double bins_per_unit_ = 0.0;  ///< per unit of x - edges.front(), or of log2(x / edges.front())
+  double log2_lower_ = 0.0;     ///< log2(edges.front()) of logarithmic edges
   std::vector<std::uint64_t> counts_;
   std::vector<double> sums_;
   std::uint64_t underflow_ = 0, overflow_ = 0;
