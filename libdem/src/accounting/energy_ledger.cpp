@@ -106,11 +106,18 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     gravity_power += s.gravity_W;
     contact_kick_power += s.contact_kick_W;
   }
+  // The prescribed balls are looked for again only when the store's layout changes: a scan of
+  // every ball's motion took a tenth of this function's samples.
+  if (prescribed_layout_ != p.layout_version() || prescribed_store_size_ != p.size()) {
+    prescribed_index_.clear();
+    for (std::uint32_t k = 0; k < p.size(); ++k)
+      if (p.motion[k] == Motion::prescribed) prescribed_index_.push_back(k);
+    prescribed_layout_ = p.layout_version();
+    prescribed_store_size_ = p.size();
+  }
   current_prescribed_.clear();
-  for (std::size_t k = 0; k < p.size(); ++k)
-    if (p.motion[k] == Motion::prescribed)
-      current_prescribed_.push_back(
-          {p.id[k], static_cast<std::uint32_t>(k), p.velocity_m_per_s[k], p.angular_velocity_rad_per_s[k]});
+  for (std::uint32_t k : prescribed_index_)
+    current_prescribed_.push_back({p.id[k], k, p.velocity_m_per_s[k], p.angular_velocity_rad_per_s[k]});
 
   // Power the media receive from the stirrer: minus that of the contact loads on its balls.
   auto stirrer_power = [&p](const std::vector<PrescribedVelocity>& velocities) {
@@ -185,9 +192,9 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
 }
 
 std::size_t EnergyLedger::memory_bytes() const {
-  std::size_t bytes = heap_bytes(previous_prescribed_) + heap_bytes(current_prescribed_) + heap_bytes(particle_sums_) +
-                      heap_bytes(velocity_kick_m_per_s_) + heap_bytes(spin_kick_rad_per_s_) + heap_bytes(groups_) +
-                      heap_bytes(contact_sums_);
+  std::size_t bytes = heap_bytes(previous_prescribed_) + heap_bytes(current_prescribed_) + heap_bytes(prescribed_index_) +
+                      heap_bytes(particle_sums_) + heap_bytes(velocity_kick_m_per_s_) + heap_bytes(spin_kick_rad_per_s_) +
+                      heap_bytes(groups_) + heap_bytes(contact_sums_);
   for (const GroupPart& part : groups_) bytes += heap_bytes(part.kick_terms);
   return bytes;
 }
