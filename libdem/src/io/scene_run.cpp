@@ -325,9 +325,11 @@ json run_scene(Scene& scene, const RunOptions& options) {
         collision_writer->write(collisions->take_finished());
       }
       for (std::size_t b = 0; b < blades; ++b) {
-        // Drive torque: what the motor supplies, minus the torque of the contact forces on the blade.
-        const double torque = -scene.blades[b]->torque_about_axis_N_m(p);
-        const double power = scene.blades[b]->drive_power_W(p, sim.force_time_s());
+        // Drive torque: what the motor supplies, minus the torque of the contact forces on the
+        // blade; and its power, drive_power_W() without a second sum over the blade's balls.
+        const RotatingBody& blade = *scene.blades[b];
+        const double torque = -blade.torque_about_axis_N_m(p);
+        const double power = blade.schedule().angular_speed_rad_per_s(sim.force_time_s()) * torque;
         row_torque += torque;
         row_power[b] += power;
         if (sim.time_s() >= out.statistics_start_s) {

@@ -34,7 +34,7 @@ std::uint32_t ParticleStore::add(const ParticleSpec& spec) {
   if (!(spec.radius_m > 0.0) || !std::isfinite(spec.radius_m)) fail("radius", spec.radius_m);
   if (!(spec.density_kg_per_m3 > 0.0) || !std::isfinite(spec.density_kg_per_m3))
     fail("density", spec.density_kg_per_m3);
-  if (index_of_id_.count(pid)) {
+  if (index_of_id_.contains(pid)) {
     std::ostringstream os;
     os << "particle id " << pid << " is used twice";
     throw InputError(os.str());
@@ -53,7 +53,7 @@ std::uint32_t ParticleStore::add(const ParticleSpec& spec) {
   angular_velocity_rad_per_s.push_back(spec.angular_velocity_rad_per_s);
   force_N.push_back(Vec3::Zero());
   torque_N_m.push_back(Vec3::Zero());
-  index_of_id_[pid] = index;
+  index_of_id_.insert(pid, index);
   if (pid >= next_id_) next_id_ = pid + 1;
   ++layout_version_;
   return index;
@@ -65,9 +65,7 @@ void ParticleStore::reorder(const std::vector<std::uint32_t>& order) {
   permute_arrays(order, motion);
   permute_arrays(order, radius_m, mass_kg, moment_of_inertia_kg_m2);
   permute_arrays(order, position_m, velocity_m_per_s, angular_velocity_rad_per_s, force_N, torque_N_m);
-  // The same ids: overwrite the indices in place (clearing and refilling the map would free and
-  // allocate a node per particle).
-  for (std::uint32_t k = 0; k < id.size(); ++k) index_of_id_.find(id[k])->second = k;
+  for (std::uint32_t k = 0; k < id.size(); ++k) index_of_id_.move(id[k], k);
   ++layout_version_;
 }
 
@@ -79,12 +77,16 @@ std::size_t ParticleStore::integrated_count() const {
 
 std::size_t ParticleStore::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  // The map: one node (key, value, next pointer, cached hash) per entry plus the bucket array.
-  const std::size_t map_bytes = index_of_id_.size() * (sizeof(ParticleId) + sizeof(std::uint32_t) + 2 * sizeof(void*)) +
-                                index_of_id_.bucket_count() * sizeof(void*);
   return bytes(id) + bytes(material) + bytes(motion) + bytes(radius_m) + bytes(mass_kg) + bytes(moment_of_inertia_kg_m2) +
          bytes(position_m) + bytes(velocity_m_per_s) + bytes(angular_velocity_rad_per_s) + bytes(force_N) +
-         bytes(torque_N_m) + map_bytes;
+         bytes(torque_N_m) + index_of_id_.memory_bytes();
+}
+
+void ParticleStore::shrink_to_fit() {
+  auto shrink = [](auto&... arrays) { (arrays.shrink_to_fit(), ...); };
+  shrink(id, material, motion, radius_m, mass_kg, moment_of_inertia_kg_m2, position_m, velocity_m_per_s,
+         angular_velocity_rad_per_s, force_N, torque_N_m);
+  index_of_id_.shrink_to_fit();
 }
 
 }  // namespace dem

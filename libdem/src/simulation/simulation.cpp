@@ -155,6 +155,7 @@ void Simulation::set_thread_count(int threads) {
 }
 
 void Simulation::start() {
+  particles_.shrink_to_fit();  // filled ball by ball, its arrays held up to twice the room they use
   double skin = settings_.skin_m;
   if (skin <= 0.0) {
     const double r_max = particles_.empty() ? 0.0 : *std::max_element(particles_.radius_m.begin(), particles_.radius_m.end());

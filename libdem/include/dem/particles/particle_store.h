@@ -2,14 +2,12 @@
 // Spheres as a structure of arrays: one array per property, indexed by a dense index that
 // may change when the store is reordered; the stable id of a particle never changes.
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "dem/core/vector.h"
+#include "dem/particles/id_index.h"
 
 namespace dem {
-
-using ParticleId = std::int64_t;
 
 /// How a particle moves: integrated from its forces, or moved by a prescribed motion
 /// (for example a ball of a rotating blade), whose forces are only recorded.
@@ -36,7 +34,7 @@ class ParticleStore {
   bool empty() const { return id.empty(); }
   /// Dense index of a stable id; throws std::out_of_range when unknown.
   std::uint32_t index_of(ParticleId particle_id) const { return index_of_id_.at(particle_id); }
-  bool contains(ParticleId particle_id) const { return index_of_id_.count(particle_id) != 0; }
+  bool contains(ParticleId particle_id) const { return index_of_id_.contains(particle_id); }
 
   /// Reorders every array by `new_order` (new_order[k] = old index of the particle now at k)
   /// and rebuilds the id-to-index map.
@@ -52,8 +50,11 @@ class ParticleStore {
     if (free_i && free_j) return mass_kg[i] * mass_kg[j] / (mass_kg[i] + mass_kg[j]);
     return 1.0 / (inverse_mass_per_kg(i) + inverse_mass_per_kg(j));
   }
-  /// Heap bytes held by the store (its arrays and the id-to-index map).
+  /// Heap bytes held by the store (its arrays and the id-to-index map), room for more included.
   std::size_t memory_bytes() const;
+  /// Gives back the arrays' room beyond their size (Simulation::start calls it: a store filled
+  /// ball by ball holds up to twice its size, which memory_bytes() would count).
+  void shrink_to_fit();
   /// Changes whenever a particle is added or the store is reordered, so that a user of dense
   /// indices (the neighbour list) can tell its indices are stale.
   std::uint64_t layout_version() const { return layout_version_; }
@@ -72,7 +73,7 @@ class ParticleStore {
   std::vector<Vec3> torque_N_m;
 
  private:
-  std::unordered_map<ParticleId, std::uint32_t> index_of_id_;
+  IdIndex index_of_id_;
   ParticleId next_id_ = 0;
   std::uint64_t layout_version_ = 0;
 };
