@@ -20,9 +20,10 @@ void check_range(double lower, double upper, std::size_t bins, bool positive) {
     throw InputError(os.str());
   }
 }
-// log2(x) of a positive, normal x to within about 0.01: the exponent's bits and a parabola
-// through the mantissa's ends and middle. Only a first guess of a bin (Histogram::bin_inside):
-// std::log took a third of the contact statistics' sample.
+// log2(x) of a positive, normal x to within 0.008: the exponent's bits, and for the mantissa a
+// parabola that meets log2 at both ends. Only a first guess of a bin (Histogram::bin_inside):
+// std::log took about a quarter of the contact statistics' sample (docs/performance.md,
+// "Seventeenth session").
 double rough_log2(double x) {
   const auto bits = std::bit_cast<std::uint64_t>(x);
   const double exponent = double(static_cast<int>(bits >> 52) - 1023);
