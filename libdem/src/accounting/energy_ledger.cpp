@@ -106,14 +106,13 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     gravity_power += s.gravity_W;
     contact_kick_power += s.contact_kick_W;
   }
-  // The prescribed balls are looked for again only when the store's layout changes: a scan of
-  // every ball's motion took a tenth of this function's samples.
-  if (prescribed_layout_ != p.layout_version() || prescribed_store_size_ != p.size()) {
+  // The prescribed balls are looked for again only when the store's layout changes (a reorder
+  // or an added ball): a scan of every ball's motion took a tenth of this function's samples.
+  if (prescribed_layout_ != p.layout_version()) {
     prescribed_index_.clear();
     for (std::uint32_t k = 0; k < p.size(); ++k)
       if (p.motion[k] == Motion::prescribed) prescribed_index_.push_back(k);
     prescribed_layout_ = p.layout_version();
-    prescribed_store_size_ = p.size();
   }
   current_prescribed_.clear();
   for (std::uint32_t k : prescribed_index_)

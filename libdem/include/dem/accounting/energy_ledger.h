@@ -142,11 +142,10 @@ class EnergyLedger final : public ContactPassObserver {
   bool have_previous_state_ = false;
   double previous_translational_J_ = 0.0, previous_rotational_J_ = 0.0, previous_gravity_W_ = 0.0;
   std::vector<PrescribedVelocity> previous_prescribed_, current_prescribed_;
-  // The store's prescribed balls by index, and the layout (ParticleStore::layout_version()) and
-  // size they were found in.
+  // The store's prescribed balls by index, and the layout (ParticleStore::layout_version()) they
+  // were found in.
   std::vector<std::uint32_t> prescribed_index_;
   std::uint64_t prescribed_layout_ = ~std::uint64_t{0};
-  std::size_t prescribed_store_size_ = 0;
   std::vector<ParticleSums> particle_sums_;  ///< scratch of take_sample, by block
   /// Scratch of take_sample: each body's half kicks, and a last one of zero (KickTerm::j).
   std::vector<Eigen::Vector3f> velocity_kick_m_per_s_, spin_kick_rad_per_s_;
