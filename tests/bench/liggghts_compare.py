@@ -2,7 +2,7 @@
 """libdem beside LIGGGHTS 3.8 on the stirred-mill reference case, in one run, alternating.
 
     liggghts_compare.py BUILD_DIR [--work DIR] [--steps N] [--reps R] [--state FILE]
-                        [--settle-steps S] [--skin M] [--full] [--paired P] [--balance-by-time]
+                        [--settle-steps S] [--skin M] [--full [R]] [--paired P] [--balance-by-time]
                         [--in-run R] [--driver] [--json OUT.json]
 
 Both codes run the same scene (../shared/bench/liggghts/in.mill.liggghts and
@@ -42,8 +42,12 @@ with every output and without the energy ledger and the time-step error estimate
 series of torque, power, contacts and kinetic energy every 500 steps (the deck's stats = 1); the
 driver's rows are compared with that LIGGGHTS run.
 
---full also runs the whole case from the lattice (100,000 steps, 0.2 s) once per code and core
-count and reports the whole-run rate and that of its second half (0.1-0.2 s, the dense phase).
+--full R also runs the whole case from the lattice (100,000 steps, 0.2 s), R rounds (1 without a
+number) of every code and core count in an order that rotates from round to round, and reports the
+medians of the whole-run rate, of its ratio to LIGGGHTS and of its second half (0.1-0.2 s, the
+dense phase; bare steps only). With --driver the rounds also run LIGGGHTS with its time series and
+`dem run`'s loop with every output (the scene's own outputs, VTK snapshots included), as the
+README runs it.
 
 Needs: liggghts and mpirun (apt-get install liggghts openmpi-bin), the build's
 tests/bench/mill/dem_mill_bench, python3 (stdlib only).
@@ -187,6 +191,53 @@ def in_run_speedups(build, scenes, steps, skin, state, runs):
             for case, runs_of in samples.items()}
 
 
+def whole_runs(build, work, cases, scenes, skin, rounds, driver_extra):
+    """The whole case from the lattice (100,000 steps, 0.2 s), `rounds` rounds of every case but the
+    light driver, the order rotating from round to round; medians of the whole runs and of their
+    second halves (0.1-0.2 s: LIGGGHTS' CPU column of its thermo lines at steps 50,000 and 100,000,
+    libdem's --split-at; none for the runs with outputs)."""
+    steps = 100000
+    whole = [c for c in cases if not c[1].endswith("driver_light")]
+    samples = {(c[1], c[2]): [] for c in whole}
+    print(f"\nwhole case from the lattice, {steps:,} steps (0.2 s), {rounds} round(s)", flush=True)
+    for rnd in range(rounds):
+        for name, code, cores in whole[rnd % len(whole):] + whole[: rnd % len(whole)]:
+            law, _, variant = code.partition("+")
+            second = None
+            if law == "liggghts":
+                t, out = time_liggghts(work, cores, steps, "mill.data", skin, stats=variant == "stats")
+                cpu = [float(m.group(2)) for m in re.finditer(r"^\s*(50000|100000)\s+\S+\s+\S+\s+(\S+)", out, re.M)]
+                if variant != "stats" and len(cpu) == 2:
+                    second = cpu[1] - cpu[0]
+            else:
+                extra = driver_extra if variant == "driver" else ["--split-at", str(steps // 2)] + (
+                    ["--balance-by-time"] if variant == "balance" else [])
+                t, res = time_libdem(build, scenes[law], cores, steps, skin, extra=extra)
+                second = res.get("second_wall_s")
+            samples[(code, cores)].append({"whole_run_s": t, "second_half_s": second})
+            print(f"whole run, round {rnd + 1}: {name}, {cores} core(s): {t:.1f} s"
+                  f"{'' if second is None else f', 0.1-0.2 s {second:.1f} s'}", flush=True)
+    med = {k: statistics.median(r["whole_run_s"] for r in v) for k, v in samples.items()}
+    print(f"\nwhole runs, medians of {rounds}")
+    print("| code | cores | whole run, s | ms/step | speed vs LIGGGHTS, same cores | speed-up 1 -> 2 | 0.1-0.2 s, ms/step |")
+    print("|---|---|---|---|---|---|---|")
+    rows = []
+    for name, code, cores in whole:
+        reference = "liggghts+stats" if "driver" in code or "stats" in code else "liggghts"
+        halves = [r["second_half_s"] for r in samples[(code, cores)] if r["second_half_s"] is not None]
+        second = statistics.median(halves) if halves else None
+        one_core = code if "driver" in code or "stats" in code else code.partition("+")[0]
+        speedup = med[(one_core, 1)] / med[(code, cores)] if cores == 2 else None
+        row = {"code": name, "law": code, "cores": cores, "whole_run_s": med[(code, cores)],
+               "ratio_vs_liggghts": med[(reference, cores)] / med[(code, cores)], "speedup_2_cores": speedup,
+               "second_half_s": second, "runs": samples[(code, cores)]}
+        rows.append(row)
+        print(f"| {name} | {cores} | {row['whole_run_s']:.1f} | {1e3 * row['whole_run_s'] / steps:.3f} | "
+              f"{row['ratio_vs_liggghts']:.2f}x | {'' if speedup is None else f'{speedup:.2f}x'} | "
+              f"{'' if second is None else f'{1e3 * second / (steps // 2):.3f}'} |", flush=True)
+    return rows
+
+
 def machine():
     cpu = "?"
     for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
@@ -207,7 +258,8 @@ def main():
     ap.add_argument("--state", type=pathlib.Path)
     ap.add_argument("--settle-steps", type=int, default=50000)
     ap.add_argument("--skin", type=float, default=0.0006, help="neighbour skin of both codes, m")
-    ap.add_argument("--full", action="store_true")
+    ap.add_argument("--full", type=int, nargs="?", const=1, default=0, metavar="R",
+                    help="also R rounds (default 1) of the whole case from the lattice, 100,000 steps")
     ap.add_argument("--json", type=pathlib.Path)
     ap.add_argument("--balance-by-time", action="store_true",
                     help="also libdem on 2 cores with the force pass split by the threads' measured speed")
@@ -270,24 +322,25 @@ def main():
             times[(code, cores)].append(t)
             print(f"rep {rep + 1}: {name}, {cores} core(s): {1e3 * t / args.steps:.3f} ms/step", flush=True)
 
-    med = {k: statistics.median(v) for k, v in times.items()}
     rows = []
-    print(f"\n{args.steps} steps from the dense state, skin {args.skin} m, {args.reps} repetitions, medians")
-    print("| code | cores | ms/step | ns per particle-step per core | particle-steps/s | speed vs LIGGGHTS, same cores | speed-up 1 -> 2 |")
-    print("|---|---|---|---|---|---|---|")
-    for name, code, cores in cases:
-        t = med[(code, cores)] / args.steps
-        # The driver's rows against LIGGGHTS with its own outputs.
-        reference = "liggghts+stats" if "driver" in code or code == "liggghts+stats" else "liggghts"
-        ratio = med[(reference, cores)] / med[(code, cores)]
-        one_core = code if "driver" in code or "stats" in code else code.partition("+")[0]
-        speedup = med[(one_core, 1)] / med[(code, 2)] if cores == 2 else None
-        row = {"code": name, "law": code, "cores": cores, "ms_per_step": 1e3 * t,
-               "ns_per_particle_step_per_core": 1e9 * t * cores / PARTICLES, "particle_steps_per_s": PARTICLES / t,
-               "ratio_vs_liggghts": ratio, "speedup_2_cores": speedup, "samples_s": times[(code, cores)]}
-        rows.append(row)
-        print(f"| {name} | {cores} | {1e3 * t:.3f} | {row['ns_per_particle_step_per_core']:.1f} | "
-              f"{row['particle_steps_per_s']:.3g} | {ratio:.2f}x | {'' if speedup is None else f'{speedup:.2f}x'} |")
+    if args.reps > 0:
+        med = {k: statistics.median(v) for k, v in times.items()}
+        print(f"\n{args.steps} steps from the dense state, skin {args.skin} m, {args.reps} repetitions, medians")
+        print("| code | cores | ms/step | ns per particle-step per core | particle-steps/s | speed vs LIGGGHTS, same cores | speed-up 1 -> 2 |")
+        print("|---|---|---|---|---|---|---|")
+        for name, code, cores in cases:
+            t = med[(code, cores)] / args.steps
+            # The driver's rows against LIGGGHTS with its own outputs.
+            reference = "liggghts+stats" if "driver" in code or code == "liggghts+stats" else "liggghts"
+            ratio = med[(reference, cores)] / med[(code, cores)]
+            one_core = code if "driver" in code or "stats" in code else code.partition("+")[0]
+            speedup = med[(one_core, 1)] / med[(code, 2)] if cores == 2 else None
+            row = {"code": name, "law": code, "cores": cores, "ms_per_step": 1e3 * t,
+                   "ns_per_particle_step_per_core": 1e9 * t * cores / PARTICLES, "particle_steps_per_s": PARTICLES / t,
+                   "ratio_vs_liggghts": ratio, "speedup_2_cores": speedup, "samples_s": times[(code, cores)]}
+            rows.append(row)
+            print(f"| {name} | {cores} | {1e3 * t:.3f} | {row['ns_per_particle_step_per_core']:.1f} | "
+                  f"{row['particle_steps_per_s']:.3g} | {ratio:.2f}x | {'' if speedup is None else f'{speedup:.2f}x'} |")
 
     paired = {}
     if args.paired > 0:
@@ -316,24 +369,9 @@ def main():
                   f"{r['machine_memory_speedup_median']:.2f}x | {r['machine_handoff_ns_median']:.0f} |")
 
     full = []
-    if args.full:
-        print("\nwhole case from the lattice, 100,000 steps (0.2 s), one run each")
-        for name, code, cores in cases:
-            if "driver" in code or "stats" in code:
-                continue  # the whole runs are the bare steps'
-            if code == "liggghts":
-                t, out = time_liggghts(work, cores, 100000, "mill.data", args.skin)
-                cpu = [float(m.group(2)) for m in re.finditer(r"^\s*(50000|100000)\s+\S+\s+\S+\s+(\S+)", out, re.M)]
-                second = cpu[1] - cpu[0] if len(cpu) == 2 else None
-            else:
-                law, _, balance = code.partition("+")
-                t, res = time_libdem(build, mindlin if law == "mindlin" else study, cores, 100000, args.skin,
-                                     extra=["--split-at", "50000"] + (["--balance-by-time"] if balance else []))
-                second = res.get("second_wall_s")
-            entry = {"code": name, "law": code, "cores": cores, "whole_run_s": t, "second_half_s": second}
-            full.append(entry)
-            print(f"| {name} | {cores} | whole run {t:.1f} s ({1e3 * t / 1e5:.3f} ms/step) | 0.1-0.2 s: "
-                  f"{'?' if second is None else f'{1e3 * second / 5e4:.3f} ms/step'} |", flush=True)
+    if args.full > 0:
+        full = whole_runs(build, work, cases, {"mindlin": mindlin, "study": study}, args.skin, args.full,
+                          driver_extra["driver"])
 
     report = {"machine": machine(), "steps": args.steps, "skin_m": args.skin, "reps": args.reps, "state": str(state), "table": rows,
               "full_runs": full, "paired_one_core": paired, "in_run_speedup": in_run, "libdem_run": {f"{k[0]}_{k[1]}": v for k, v in details.items()}}

@@ -26,6 +26,8 @@
 #include "dem/accounting/timestep_error_estimate.h"
 #include "dem/contact/contact_law_spec.h"
 #include "dem/core/error.h"
+#include "dem/geometry/rotating_body.h"
+#include "dem/particles/prescribed_motion.h"
 #include "support/accounting_scenes.h"
 #include "support/scenes.h"
 
@@ -363,6 +365,94 @@ TEST_CASE("Threads: the contact groups on the threads are each visited once, all
     for (const auto& v : visits) once += v == 1;
     CHECK(once == groups);
     CHECK(contacts == sim->contact_totals().pair_contacts + sim->contact_totals().wall_contacts);
+  }
+}
+
+TEST_CASE("Threads: the particle blocks on the threads are each visited once, all of them", "[simulation][threads]") {
+  // for_each_particle_block_on_threads hands each thread the blocks whose first particle lies in
+  // the regions it moved; blocks that straddle a region's boundary included.
+  for (int threads : {1, 2, 3}) {
+    auto sim = mill_like_scene(threads, Integrator::forward_euler);
+    for (int s = 0; s < 30; ++s) sim->step();
+    REQUIRE(sim->threads_used() == threads);
+    const std::size_t n = sim->particles().size();
+    for (std::size_t block : {std::size_t{64}, std::size_t{1000}, n}) {
+      INFO(threads << " threads, blocks of " << block);
+      const std::size_t blocks = (n + block - 1) / block;
+      std::vector<std::atomic<int>> visits(blocks);
+      sim->for_each_particle_block_on_threads(block, [&](std::size_t b) { ++visits[b]; });
+      std::size_t once = 0;
+      for (const auto& v : visits) once += v == 1;
+      CHECK(once == blocks);
+    }
+  }
+}
+
+namespace {
+/// A user's motion that moves one ball along x at 0.1 m/s and counts its calls. It has only
+/// apply(), which moves all of its balls, so the simulation's threads must call it once per step
+/// (PrescribedMotion::apply_in_range's default), not once per thread.
+class CountingPush final : public PrescribedMotion {
+ public:
+  explicit CountingPush(ParticleId id) : id_(id) {}
+  void apply(ParticleStore& p, double time_s) const override {
+    ++calls;
+    const std::uint32_t k = p.index_of(id_);
+    p.position_m[k] = Vec3(0.1 * time_s, 0.0, 0.05);
+    p.velocity_m_per_s[k] = Vec3(0.1, 0.0, 0.0);
+  }
+  mutable std::atomic<int> calls{0};
+
+ private:
+  ParticleId id_;
+};
+}  // namespace
+
+TEST_CASE("Threads: prescribed motions move each ball once per step, part by part on the threads",
+          "[simulation][threads]") {
+  SECTION("a blade moved part by part is where it is moved as a whole, bitwise") {
+    auto sim = mill_like_scene(1, Integrator::forward_euler);
+    ParticleStore whole = sim->particles(), parts = sim->particles();
+    std::vector<Vec3> before = parts.position_m;
+    // The scene's blade balls, ids 0-8 (test::add_blade adds them first), turned by a body of
+    // this test's on two copies of the store, not yet reordered (index = id).
+    auto blade = std::make_unique<RotatingBody>("blade", whole, std::vector<ParticleId>{0, 1, 2, 3, 4, 5, 6, 7, 8},
+                                                Vec3::Zero(), Vec3::UnitZ(), RotationSchedule{600.0, 0.0});
+    const double t = 3.7e-3;
+    blade->apply(whole, t);
+    const std::uint32_t middle = parts.index_of(4);
+    blade->apply_in_range(parts, t, 0, middle);
+    CHECK(parts.position_m[parts.index_of(4)] == before[middle]);  // not yet moved: outside the range
+    blade->apply_in_range(parts, t, middle, parts.size());
+    CHECK(parts.position_m == whole.position_m);
+    CHECK(parts.velocity_m_per_s == whole.velocity_m_per_s);
+    CHECK(parts.angular_velocity_rad_per_s == whole.angular_velocity_rad_per_s);
+    CHECK(whole.position_m[whole.index_of(4)] != before[middle]);  // the blade did turn
+  }
+  SECTION("a motion that moves its balls only as a whole is applied once per step on two threads") {
+    auto sim = mill_like_scene(2, Integrator::forward_euler);
+    const ParticleId pushed = sim->particles().id[sim->particles().add(
+        {-1, 0, 1.5e-3, 3600.0, {0.0, 0.0, 0.05}, Vec3::Zero(), Vec3::Zero(), Motion::prescribed})];
+    auto push = std::make_unique<CountingPush>(pushed);
+    const CountingPush& counter = *push;
+    sim->add_motion(std::move(push));
+    for (int s = 0; s < 40; ++s) sim->step();
+    REQUIRE(sim->threads_used() == 2);
+    CHECK(counter.calls == 41);  // at the start (t = 0), then after each step's move
+    const ParticleStore& p = sim->particles();
+    CHECK(p.position_m[p.index_of(pushed)].x() == Approx(0.1 * sim->time_s()).epsilon(1e-12));
+  }
+  SECTION("a motion that throws on the threads throws from the step") {
+    struct FailsLater final : PrescribedMotion {
+      void apply(ParticleStore&, double time_s) const override {
+        if (time_s > 1e-5) throw InputError("FailsLater: no pose after 10 us");
+      }
+    };
+    auto sim = mill_like_scene(2, Integrator::forward_euler);
+    sim->add_motion(std::make_unique<FailsLater>());
+    for (int s = 0; s < 4; ++s) sim->step();  // 8 us
+    REQUIRE(sim->threads_used() == 2);
+    CHECK_THROWS_WITH([&] { for (int s = 0; s < 4; ++s) sim->step(); }(), "FailsLater: no pose after 10 us");
   }
 }
 

@@ -8,7 +8,6 @@
 #include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 #include "dem/core/independent_iterations.h"
-#include "dem/core/parts_on_threads.h"
 
 namespace dem {
 
@@ -33,9 +32,11 @@ double relative(double error_J, double reference_J) { return error_J == 0.0 ? 0.
 
 // The sample's sums run on the threads of the last force pass, in parts fixed by the store and
 // the contact groups, not by the threads: blocks of this many particles, each summed in index
-// order (for_each_part_on_threads), and the contact groups (each on the thread that evaluated
-// it, Simulation::for_each_contact_group_on_threads), then the parts' sums in order. So the
-// ledger is the same on any number of threads.
+// order, each on the thread that moved it (Simulation::for_each_particle_block_on_threads; split
+// evenly by count instead, two threads' driver took 1.006 times as long: the blocks between the
+// halves' boundary and the regions' were read from the other core), and the contact groups (each
+// on the thread that evaluated it, Simulation::for_each_contact_group_on_threads), then the
+// parts' sums in order. So the ledger is the same on any number of threads.
 constexpr std::size_t particles_per_block = 1024;
 }  // namespace
 
@@ -68,7 +69,6 @@ double EnergyBalance::relative_contact_balance_error() const {
 std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& sim) {
   const ParticleStore& p = sim.particles();
   const Vec3& g = sim.settings().gravity_m_per_s2;
-  const int threads = sim.threads_used();
   require_pass_of_last_step(sim, pass_step_, groups_.size(), "EnergyLedger: the ledger did not see",
                             "; add it to the simulation (Simulation::add_contact_observer) before the first step");
   const bool verlet = sim.settings().integrator == Integrator::velocity_verlet;
@@ -80,7 +80,7 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   velocity_kick_m_per_s_.resize(p.size() + 1);
   spin_kick_rad_per_s_.resize(p.size() + 1);
   velocity_kick_m_per_s_.back() = spin_kick_rad_per_s_.back() = Eigen::Vector3f::Zero();
-  for_each_part_on_threads(particle_sums_.size(), threads, [&](std::size_t b) {
+  auto block_sums = [&](std::size_t b) {
     ParticleSums s;
     for (std::size_t k = b * particles_per_block, end = std::min(p.size(), k + particles_per_block); k < end; ++k) {
       Vec3 dv = Vec3::Zero(), dw = Vec3::Zero();
@@ -98,7 +98,8 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
       spin_kick_rad_per_s_[k] = dw.cast<float>();
     }
     particle_sums_[b] = s;
-  });
+  };
+  sim.for_each_particle_block_on_threads(particles_per_block, block_sums);
   double translational = 0.0, rotational = 0.0, gravity_power = 0.0, contact_kick_power = 0.0;
   for (const ParticleSums& s : particle_sums_) {
     translational += s.translational_J;

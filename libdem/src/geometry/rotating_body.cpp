@@ -31,12 +31,16 @@ RotatingBody::RotatingBody(std::string name, const ParticleStore& particles, std
   }
 }
 
-void RotatingBody::apply(ParticleStore& particles, double t) const {
+void RotatingBody::apply(ParticleStore& particles, double t) const { apply_in_range(particles, t, 0, particles.size()); }
+
+void RotatingBody::apply_in_range(ParticleStore& particles, double t, std::size_t first_index,
+                                  std::size_t last_index) const {
   const Eigen::AngleAxisd rotation(schedule_.angle_rad(t), axis_);
   const Eigen::Matrix3d r = rotation.toRotationMatrix();
   const Vec3 omega = schedule_.angular_speed_rad_per_s(t) * axis_;
   for (std::size_t b = 0; b < ball_ids_.size(); ++b) {
     const std::uint32_t k = particles.index_of(ball_ids_[b]);
+    if (k < first_index || k >= last_index) continue;
     const Vec3 offset = r * reference_offset_m_[b];
     particles.position_m[k] = axis_point_m_ + offset;
     particles.velocity_m_per_s[k] = omega.cross(offset);

@@ -200,8 +200,6 @@ void Simulation::rebuild_neighbours() {
 
 void Simulation::apply_motions() {
   if (motions_.empty() && particles_.integrated_count() == particles_.size()) return;
-  for (const auto& m : motions_) m->apply(particles_, time_s_);
-  // Prescribed particles are not drifted by the integrator: check their displacement here.
   ParticleStore& p = particles_;
   if (prescribed_layout_ != p.layout_version()) {
     prescribed_.clear();
@@ -209,12 +207,40 @@ void Simulation::apply_motions() {
       if (p.motion[k] == Motion::prescribed) prescribed_.push_back(k);
     prescribed_layout_ = p.layout_version();
   }
-  if (!neighbours_ || !neighbours_->matches_layout(p)) return;
-  for (std::uint32_t k : prescribed_)
-    if (neighbours_->moved_too_far(k, p.position_m[k])) {
-      rebuild_due_ = true;
-      break;
+  // Prescribed particles are not drifted by the integrator: check their displacement here.
+  const bool check = neighbours_ && neighbours_->matches_layout(p);
+  auto move_range = [&](std::size_t first, std::size_t last) {
+    for (const auto& m : motions_) m->apply_in_range(p, time_s_, first, last);
+    if (!check) return false;
+    auto k = std::lower_bound(prescribed_.begin(), prescribed_.end(), first);
+    for (; k != prescribed_.end() && *k < last; ++k)
+      if (neighbours_->moved_too_far(*k, p.position_m[*k])) return true;
+    return false;
+  };
+  // On the threads of the last force pass, each over its shares' regions, as the integrator's
+  // move: a blade ball shares its cache lines with the media balls next to it in the store, and
+  // one core writing them all made those lines pass between the cores every step (two threads,
+  // the bare step from the reference state: 0.979 of the time, the first 0.02 s 0.974;
+  // docs/performance.md, "Eighteenth session").
+  const int threads = threads_for_step(), shares = force_shares();
+  bool moved = false;
+  if (threads > 1 && region_start_.size() == std::size_t(shares) + 1 && region_start_.back() == p.size()) {
+    std::exception_ptr error;  // a user's motion may throw: kept, and thrown after the region
+#pragma omp parallel num_threads(threads) reduction(|| : moved)
+    {
+      const int t = thread_index(), team = team_size();
+      try {
+        for (int s = t; s < shares; s += team) moved = move_range(region_start_[s], region_start_[s + 1]) || moved;
+      } catch (...) {
+#pragma omp critical(dem_motion_error)
+        if (!error) error = std::current_exception();
+      }
     }
+    if (error) std::rethrow_exception(error);
+  } else {
+    moved = move_range(0, p.size());
+  }
+  rebuild_due_ = rebuild_due_ || moved;
 }
 
 void Simulation::step() {

@@ -27,6 +27,8 @@ class RotatingBody final : public PrescribedMotion {
                const Vec3& axis_point_m, const Vec3& axis_direction, RotationSchedule schedule);
 
   void apply(ParticleStore& particles, double time_s) const override;
+  void apply_in_range(ParticleStore& particles, double time_s, std::size_t first_index,
+                      std::size_t last_index) const override;
 
   const std::string& name() const { return name_; }
   const std::vector<ParticleId>& ball_ids() const { return ball_ids_; }

@@ -157,6 +157,27 @@ class Simulation {
   /// number of threads). part may write only what belongs to its group. (The driver with every
   /// output on two threads took 1.09 times as long with the groups split evenly by count, 1.3
   /// times with them handed out in turn; docs/performance.md, "Fourteenth session".)
+  /// Calls part(b) for every block b of `block` particles (indices b * block up to (b + 1) *
+  /// block), on the last force pass's threads, each block on the thread that moved the region
+  /// holding its first particle. part may write only what belongs to its block.
+  template <class Part>
+  void for_each_particle_block_on_threads(std::size_t block, Part&& part) const {
+    const std::size_t n = particles_.size(), blocks = (n + block - 1) / block;
+    const int threads = threads_used_;
+    const int shares = static_cast<int>(region_start_.size()) - 1;
+    if (threads <= 1 || blocks <= 1 || shares < threads || region_start_.back() != n) {
+      for (std::size_t b = 0; b < blocks; ++b) part(b);
+      return;
+    }
+    auto run = [&](int t) {
+      for (int s = t; s < shares; s += threads)
+        for (std::size_t b = (region_start_[s] + block - 1) / block; b * block < region_start_[s + 1]; ++b) part(b);
+    };
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+#endif
+    for (int t = 0; t < threads; ++t) run(t);
+  }
   template <class Part>
   void for_each_contact_group_on_threads(Part&& part) const {
     const std::size_t interactions = interactions_.size();
