@@ -151,12 +151,6 @@ class Simulation {
   int contact_group_interaction(std::size_t group) const {
     return static_cast<int>(group % interactions_.size());
   }
-  /// Calls part(group) once for every group, on the last force pass's threads (OpenMP), each
-  /// group on the thread that evaluated its contacts, whose core still holds much of them:
-  /// for observers that keep a result per group and add them in group order (the same on any
-  /// number of threads). part may write only what belongs to its group. (The driver with every
-  /// output on two threads took 1.09 times as long with the groups split evenly by count, 1.3
-  /// times with them handed out in turn; docs/performance.md, "Fourteenth session".)
   /// Calls part(b) for every block b of `block` particles (indices b * block up to (b + 1) *
   /// block), on the last force pass's threads, each block on the thread that moved the region
   /// holding its first particle. part may write only what belongs to its block.
@@ -178,6 +172,12 @@ class Simulation {
 #endif
     for (int t = 0; t < threads; ++t) run(t);
   }
+  /// Calls part(group) once for every group, on the last force pass's threads (OpenMP), each
+  /// group on the thread that evaluated its contacts, whose core still holds much of them:
+  /// for observers that keep a result per group and add them in group order (the same on any
+  /// number of threads). part may write only what belongs to its group. (The driver with every
+  /// output on two threads took 1.09 times as long with the groups split evenly by count, 1.3
+  /// times with them handed out in turn; docs/performance.md, "Fourteenth session".)
   template <class Part>
   void for_each_contact_group_on_threads(Part&& part) const {
     const std::size_t interactions = interactions_.size();
