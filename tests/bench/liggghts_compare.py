@@ -47,7 +47,7 @@ number) of every code and core count in an order that rotates from round to roun
 medians of the whole-run rate, of its ratio to LIGGGHTS and of its second half (0.1-0.2 s, the
 dense phase; bare steps only). With --driver the rounds also run LIGGGHTS with its time series and
 `dem run`'s loop with every output (the scene's own outputs, VTK snapshots included), as the
-README runs it.
+README runs it. --reps 0 leaves out the runs from the dense state (the whole runs' rounds alone).
 
 Needs: liggghts and mpirun (apt-get install liggghts openmpi-bin), the build's
 tests/bench/mill/dem_mill_bench, python3 (stdlib only).
