@@ -286,9 +286,9 @@ TEST_CASE("Contact statistics: the force pass's samples are those of the records
   fill.pitch_m = pitch;
   fill.origin_m = {0, 0, z0};
   fill.region.radius_m = 22e-3 - r + 1e-6;
-  fill.region.z_max_m = 12e-3;
+  fill.region.z_max_m = 27e-3;
   fill.obstacle_clearance_m = pitch;
-  fill.count = 500;
+  fill.count = 1200;  // more than a wall item's block of 1,024 (Simulation::plan_work)
   std::vector<Vec3> blade;
   for (std::size_t k = 0; k < sim->particles().size(); ++k) blade.push_back(sim->particles().position_m[k]);
   std::mt19937 random(7);

@@ -6,14 +6,14 @@
 // (Simulation::force_sum_grid), so the order and grouping do not matter and no tolerance is
 // needed; a difference in the last bit would grow and show here. So 3 and 4 threads (3 and 4
 // shares, cut elsewhere) and the split by the threads' measured speed (balance_threads_by_time)
-// give the same trajectory too; there only the sums over the wall contacts, whose work items
-// follow the split, are grouped otherwise, and agree to round-off. And since 1 and 2 threads
-// would agree even if both lost a contact the same way, every particle's force and torque is
-// checked against the sum of the kept contact records, to within the grid's rounding (with 1 to
-// 4 threads). Without contact records (each thread's scratch batch reused item after item) the
+// give the same run too, sums over the contacts included: the work items, and so the contact
+// groups, do not depend on the split (the wall items are fixed chunks of each wall's list). And
+// since 1 and 2 threads would agree even if both lost a contact the same way, every particle's
+// force and torque is checked against the sum of the kept contact records, to within the grid's
+// rounding (with 1 to 4 threads). Without contact records (each thread's scratch batch reused item after item) the
 // run is bitwise the same again. The threads' waits at the force pass's barrier are accounted
 // (Simulation::thread_waits). The energy ledger and the time-step error estimate, which read the
-// contacts on the threads of the step, are bitwise the same on 1 and 2.
+// contacts on the threads of the step, are bitwise the same on 1, 2 and 3, split either way.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -115,17 +115,19 @@ Outcome run(int threads, Integrator integrator, int steps, bool records = true, 
 }
 
 /// A run with the work split otherwise than `one`'s: the same trajectory, bitwise, from exact
-/// force sums. The wall items follow the split (the candidates of each region), and so does the
-/// grouping of the sums over the wall contacts: equal to round-off.
-void check_same_trajectory(const Outcome& one, const Outcome& other) {
+/// force sums, and the same sums over the contacts, bitwise: the work items, and so the contact
+/// groups, do not depend on the split (the wall items are fixed chunks of each wall's list).
+void check_same_run(const Outcome& one, const Outcome& other) {
   CHECK(other.rebuilds == one.rebuilds);
   CHECK(other.totals.pair_contacts == one.totals.pair_contacts);
-  CHECK(differing(one, other) == 0);
-  CHECK(other.inexact_sum_steps == 0);
   CHECK(other.totals.wall_contacts == one.totals.wall_contacts);
-  CHECK(other.totals.elastic_energy_J == Approx(one.totals.elastic_energy_J).epsilon(1e-12));
-  CHECK(other.totals.friction_power_W == Approx(one.totals.friction_power_W).epsilon(1e-12));
-  CHECK(other.contact_force_sum_N == Approx(one.contact_force_sum_N).epsilon(1e-12));
+  CHECK(other.totals.elastic_energy_J == one.totals.elastic_energy_J);
+  CHECK(other.totals.friction_power_W == one.totals.friction_power_W);
+  CHECK(other.contact_force_sum_N == one.contact_force_sum_N);
+  CHECK(differing(one, other) == 0);
+  // Every pass's loads fitted its grid, so the sums were exact (Simulation::force_sum_grid).
+  CHECK(one.inexact_sum_steps == 0);
+  CHECK(other.inexact_sum_steps == 0);
 }
 
 }  // namespace
@@ -140,16 +142,7 @@ TEST_CASE("Threads: 1 and 2 threads give bitwise the same run", "[simulation][th
     REQUIRE(one.rebuilds >= 3);
     REQUIRE(one.threads_used == 1);
     REQUIRE(two.threads_used == 2);
-    CHECK(two.rebuilds == one.rebuilds);
-    CHECK(two.totals.pair_contacts == one.totals.pair_contacts);
-    CHECK(two.totals.wall_contacts == one.totals.wall_contacts);
-    CHECK(two.totals.elastic_energy_J == one.totals.elastic_energy_J);
-    CHECK(two.totals.friction_power_W == one.totals.friction_power_W);
-    CHECK(two.contact_force_sum_N == one.contact_force_sum_N);
-    CHECK(differing(one, two) == 0);
-    // Every pass's loads fitted its grid, so the sums were exact (Simulation::force_sum_grid).
-    CHECK(one.inexact_sum_steps == 0);
-    CHECK(two.inexact_sum_steps == 0);
+    check_same_run(one, two);
   }
 }
 
@@ -163,7 +156,7 @@ TEST_CASE("Threads: 3 and 4 threads (3 and 4 shares, on a team of 2) give bitwis
     INFO(threads << " threads");
     const Outcome more = run(threads, Integrator::velocity_verlet, 300);
     REQUIRE(more.threads_used == threads);
-    check_same_trajectory(one, more);
+    check_same_run(one, more);
   }
 }
 
@@ -173,7 +166,7 @@ TEST_CASE("Threads: split by measured speed, two threads give bitwise the same r
   const Outcome one = run(1, Integrator::velocity_verlet, 300),
                 balanced = run(2, Integrator::velocity_verlet, 300, true, true);
   REQUIRE(balanced.threads_used == 2);
-  check_same_trajectory(one, balanced);
+  check_same_run(one, balanced);
 }
 
 TEST_CASE("Threads: every particle's force and torque is the sum of its contacts' records", "[simulation][threads]") {
@@ -514,18 +507,19 @@ TEST_CASE("Threads: the waits at the force pass's barrier are accounted per thre
   CHECK(one->thread_waits().barrier_wait_s.empty());
 }
 
-TEST_CASE("Threads: the energy ledger and the time-step error estimate are the same on 1 and 2 threads, bitwise",
+TEST_CASE("Threads: the energy ledger and the time-step error estimate are the same on 1, 2 and 3 threads, bitwise",
           "[simulation][threads][energy]") {
   // Their sums and searches run on the step's threads, in blocks of particles and groups of
-  // contacts fixed by the store and the work items, then in order: no tolerance is needed.
+  // contacts fixed by the store and the work items, then in order: no tolerance is needed, with
+  // the split by estimate or by measured speed, on any number of threads.
   // The kinetic energy the ledger books is checked against the simulation's own sum in one loop
   // (another order).
   struct Observed {
     EnergyBalance balance;
     FastestImpact fastest;
   };
-  auto observe = [](int threads) {
-    auto sim = mill_like_scene(threads, Integrator::velocity_verlet);
+  auto observe = [](int threads, bool balance_by_time) {
+    auto sim = mill_like_scene(threads, Integrator::velocity_verlet, true, balance_by_time);
     EnergyLedger ledger;
     sim->add_contact_observer(ledger);
     TimestepErrorEstimate timestep_error;
@@ -546,22 +540,32 @@ TEST_CASE("Threads: the energy ledger and the time-step error estimate are the s
     REQUIRE(fastest);
     return Observed{b, *fastest};
   };
-  const Observed one_run = observe(1), two_run = observe(2);
-  const FastestImpact &f1 = one_run.fastest, &f2 = two_run.fastest;
-  CHECK(f1.approach_speed_m_per_s > 0.0);
-  CHECK(f2.interaction == f1.interaction);
-  CHECK(f2.kind == f1.kind);
-  using F = FastestImpact;
-  for (double F::*field : {&F::time_s, &F::approach_speed_m_per_s, &F::effective_mass_kg, &F::effective_radius_m,
-                           &F::contact_time_s})
-    CHECK(f2.*field == f1.*field);
-  const EnergyBalance &one = one_run.balance, &two = two_run.balance;
+  const Observed one_run = observe(1, false);
+  const EnergyBalance& one = one_run.balance;
+  const FastestImpact& f1 = one_run.fastest;
   REQUIRE(one.stirrer_work_J != 0.0);
   REQUIRE(one.normal_damping_J > 0.0);
   REQUIRE(one.friction_J > 0.0);
-  using B = EnergyBalance;
-  for (double B::*field : {&B::stirrer_work_J, &B::gravity_work_J, &B::contact_work_J, &B::translational_kinetic_change_J,
-                           &B::rotational_kinetic_change_J, &B::elastic_change_J, &B::normal_damping_J,
-                           &B::tangential_damping_J, &B::friction_J})
-    CHECK(two.*field == one.*field);
+  CHECK(f1.approach_speed_m_per_s > 0.0);
+  struct Case {
+    int threads;
+    bool balance_by_time;
+  };
+  for (const Case c : {Case{2, false}, Case{2, true}, Case{3, false}}) {
+    INFO(c.threads << " threads" << (c.balance_by_time ? ", split by measured speed" : ""));
+    const Observed other = observe(c.threads, c.balance_by_time);
+    const FastestImpact& f2 = other.fastest;
+    CHECK(f2.interaction == f1.interaction);
+    CHECK(f2.kind == f1.kind);
+    using F = FastestImpact;
+    for (double F::*field : {&F::time_s, &F::approach_speed_m_per_s, &F::effective_mass_kg, &F::effective_radius_m,
+                             &F::contact_time_s})
+      CHECK(f2.*field == f1.*field);
+    const EnergyBalance& two = other.balance;
+    using B = EnergyBalance;
+    for (double B::*field : {&B::stirrer_work_J, &B::gravity_work_J, &B::contact_work_J,
+                             &B::translational_kinetic_change_J, &B::rotational_kinetic_change_J, &B::elastic_change_J,
+                             &B::normal_damping_J, &B::tangential_damping_J, &B::friction_J})
+      CHECK(two.*field == one.*field);
+  }
 }

@@ -141,7 +141,7 @@ std::optional<std::string> thread_wait_warning(const Simulation::ThreadWaits& wa
   return fmt::format(
       "thread {} waited {:.0f}% of the force passes ({:.3g} of {:.3g} s) for the slowest thread: the cores ran at "
       "different speeds, or the split's estimate is off; threads.balance_by_time = true splits by measured speed "
-      "(the run then repeats itself only to round-off)",
+      "(with the same results, bitwise)",
       longest - waits.barrier_wait_s.begin(), 100.0 * share, *longest, waits.force_pass_s);
 }
 

@@ -22,6 +22,8 @@ namespace dem {
 namespace {
 // Candidates per work item of the force pass.
 constexpr std::size_t candidates_per_item = 1024;
+// A wall item holds the candidates of one block of this many particles (plan_work).
+constexpr std::uint32_t wall_item_particles = 1024;
 // A particle's force sum and moves cost about 5 candidate tests (plan_work's unit).
 constexpr std::size_t particle_cost = 5;
 
@@ -162,7 +164,7 @@ void Simulation::start() {
     skin = r_max > 0.0 ? 0.4 * r_max : 1e-3;
   }
   neighbours_ = std::make_unique<NeighbourList>(skin);
-  pair_item_reach_rebuild_ = ~std::size_t{0};  // a new list counts its rebuilds from zero
+  pair_item_reach_rebuild_ = wall_items_rebuild_ = ~std::size_t{0};  // a new list counts its rebuilds from zero
   rebuilds_since_sort_ = 0;
   apply_motions();
   rebuild_neighbours();
@@ -408,25 +410,45 @@ void Simulation::plan_work() {
     contested_claims_[b].store(0, std::memory_order_relaxed);
   }
 
-  // The wall items of each share: the candidates of its region, wall by wall. They follow the
-  // split, and so do the contact groups of the walls: fixed chunks of the lists, not cut at the
-  // regions, cost the falling charge of the reference run 15% of its two-thread pass (many
-  // small items, and chunks reaching across a region's end).
+  // The wall items (refresh_wall_items), share r taking those whose first particle lies in its
+  // region: the contact groups of the walls do not follow the split.
+  refresh_wall_items();
+  items_.insert(items_.end(), wall_items_.begin(), wall_items_.end());
+  wall_item_split_.assign(shares + 1, items_.size());
+  wall_item_split_[0] = pair_items_;
+  for (std::size_t q = 0, r = 1; q < wall_items_.size(); ++q)
+    for (; r < std::size_t(shares) && wall_item_first_particle_[q] >= region_start_[r]; ++r)
+      wall_item_split_[r] = pair_items_ + q;
+}
+
+void Simulation::refresh_wall_items() {
+  // Each wall's list (in index order) cut where it enters another block of wall_item_particles
+  // particles and after candidates_per_item candidates, all walls' items in the order of their
+  // first particle. They, and with them the contact groups of the walls and every sum over them,
+  // do not depend on the split: the same on any number of threads and split by measured speed.
+  // An item may reach up to a block into the next share's region, whose particles then take its
+  // loads in the share's buffer (fit_share_buffers). (Cut at each region's start, as they were
+  // before, they followed the split. Cut anew at every step, these cost the two-thread step 1-2%;
+  // kept from rebuild to rebuild, nothing measurable, docs/performance.md, "Nineteenth session".)
+  if (wall_items_rebuild_ == neighbours_->rebuild_count()) return;
   const auto& lists = neighbours_->wall_candidates();
-  wall_item_split_.assign(shares + 1, 0);
-  for (int r = 0; r < shares; ++r) {
-    wall_item_split_[r] = items_.size();
-    for (std::size_t w = 0; w < lists.size(); ++w) {
-      auto at = [&](std::size_t k) {
-        return std::partition_point(lists[w].begin(), lists[w].end(), [k](const WallCandidate& c) { return c.i < k; }) -
-               lists[w].begin();
-      };
-      const std::size_t first = at(region_start_[r]), last = at(region_start_[r + 1]);
-      for (std::size_t b = first; b < last; b += candidates_per_item)
-        items_.push_back({static_cast<int>(w), b, std::min(last, b + candidates_per_item)});
+  wall_items_.clear();
+  for (std::size_t w = 0; w < lists.size(); ++w)
+    for (std::size_t b = 0; b < lists[w].size();) {
+      const std::uint32_t block = lists[w][b].i / wall_item_particles;
+      std::size_t e = b + 1;
+      while (e < lists[w].size() && e - b < candidates_per_item && lists[w][e].i / wall_item_particles == block) ++e;
+      wall_items_.push_back({static_cast<int>(w), b, e});
+      b = e;
     }
-  }
-  wall_item_split_[shares] = items_.size();
+  auto first_particle = [&](const WorkItem& item) { return lists[item.wall][item.begin].i; };
+  std::sort(wall_items_.begin(), wall_items_.end(), [&](const WorkItem& a, const WorkItem& b) {
+    const std::uint32_t ia = first_particle(a), ib = first_particle(b);
+    return ia != ib ? ia < ib : a.wall < b.wall;
+  });
+  wall_item_first_particle_.resize(wall_items_.size());
+  for (std::size_t q = 0; q < wall_items_.size(); ++q) wall_item_first_particle_[q] = first_particle(wall_items_[q]);
+  wall_items_rebuild_ = neighbours_->rebuild_count();
 }
 
 void Simulation::account_waits(double pass_s) {

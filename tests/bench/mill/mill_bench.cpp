@@ -20,8 +20,7 @@
 //                 the driver does only with output.collisions); without it the bare steps keep
 //                 none, as nothing reads them
 // --balance-by-time  split the force pass by the threads' measured speed
-//                 (SimulationSettings::balance_threads_by_time; the same trajectory, the wall
-//                 contacts' totals to round-off)
+//                 (SimulationSettings::balance_threads_by_time; the same run, bitwise)
 // --speedup-blocks B  the speed-up of --threads T over one thread within this one run: blocks of
 //                 B steps on 1 and on T threads in turn (pairs, the order swapped from pair to
 //                 pair), after one untimed step (the first neighbour build), --steps in all. The

@@ -14,11 +14,11 @@
 // of the largest load) on which these sums are exact, so a particle's force does not depend on the
 // order or grouping of its contacts: a run's trajectory is bitwise the same on any number of
 // threads and with the split by measured speed (SimulationSettings::balance_threads_by_time)
-// (tests/unit/threads_determinism_test). Sums over the wall contacts (contact_totals, the groups
-// of for_each_contact_in_group) follow the split's regions: bitwise the same on 1 and 2 threads
-// by estimate, to round-off otherwise. The pair items next to each cut between two shares go to
-// whichever of their two threads comes first, so the cut follows the threads' speed within the
-// step. At a neighbour rebuild the simulation may reorder the
+// (tests/unit/threads_determinism_test). The work items are fixed chunks of the candidate lists,
+// whatever the split, and so are the contact groups: sums over the contacts (contact_totals, what
+// observers add over the groups) are bitwise the same too. The pair items next to each cut
+// between two shares go to whichever of their two threads comes first, so the cut follows the
+// threads' speed within the step. At a neighbour rebuild the simulation may reorder the
 // particle store into cell order (spatial sort, SimulationSettings::spatial_sort_*): hold stable
 // ids, not dense indices, across steps.
 #include <algorithm>
@@ -54,12 +54,10 @@ struct SimulationSettings {
   /// 102,000) at 1.32x (docs/performance.md, "Cost against the number of balls").
   std::size_t min_work_per_thread = 30000;
   /// Split the force pass between the threads by their measured speed over the last steps, not
-  /// by estimated work alone, so that on cores of different speeds they finish together. The
-  /// trajectory is still bitwise that of one thread (the forces are sums on a grid, exact in any
-  /// order); the sums over the wall contacts, whose work items follow the split, then depend on
-  /// timing in the last bits (contact_totals, and what observers such as the energy ledger add
-  /// over the contact groups). False: the split is by estimated work, and everything is bitwise
-  /// the same on one and two threads.
+  /// by estimated work alone, so that on cores of different speeds they finish together. The run
+  /// is still bitwise that of one thread, contact totals and observers' sums included (the forces
+  /// are sums on a grid, exact in any order; the work items and contact groups do not follow the
+  /// split). False: the split is by estimated work.
   bool balance_threads_by_time = false;
   /// Reorder the store into cell order at every this many neighbour rebuilds (0: never) ...
   int spatial_sort_every_rebuilds = 10;
@@ -317,10 +315,12 @@ class Simulation {
   };
   /// Cuts the pair candidates into items, splits them into force_shares() contiguous runs of
   /// about equal estimated cost (candidates, and the contacts of the last step, with the wall
-  /// candidates of their particles), and gives each share the wall items of its region.
+  /// candidates of their particles), and gives each share the wall items that start in its region.
   void plan_work();
   /// The lowest and highest particle index of each pair item, kept until the next rebuild.
   void refresh_pair_item_reach();
+  /// The wall items and their first particles, kept until the next rebuild.
+  void refresh_wall_items();
   /// Adds a pass on several threads, of pass_s seconds, to thread_waits_.
   void account_waits(double pass_s);
   /// With balance_threads_by_time: the threads' speeds in the last pass, into share_speed_.
@@ -388,6 +388,9 @@ class Simulation {
   };
   std::vector<IndexRange> pair_item_reach_;  ///< by pair item, for the list of rebuild pair_item_reach_rebuild_
   std::size_t pair_item_reach_rebuild_ = ~std::size_t{0};
+  std::vector<WorkItem> wall_items_;                  ///< of the list of rebuild wall_items_rebuild_ (plan_work)
+  std::vector<std::uint32_t> wall_item_first_particle_;  ///< by wall item
+  std::size_t wall_items_rebuild_ = ~std::size_t{0};
   std::vector<std::size_t> item_split_;      ///< share s has items_[item_split_[s], item_split_[s + 1]) ...
   std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of its region here
   std::vector<std::uint32_t> item_thread_;     ///< the thread that evaluated each item in the last pass
