@@ -656,27 +656,20 @@ void Simulation::compute_forces(ThenMove then) {
     // Each share is a contiguous run of items (the cells of one part of the bed, so a thread
     // writes its own cache lines), of about equal estimated cost: equal numbers of candidates
     // would give one share the dense bottom of a bed and the other its sparse top.
+    auto run_pair_item = [&](int s, std::size_t q) {
+      ForceShare& share = shares_[s];
+      // Just ahead of the item, so that the zeroed lines are still in cache when its loads come.
+      zero_direct_loads(share, std::size_t{pair_item_reach_[q].last} + 1);
+      (this->*gather_pairs)(q, share, state);
+      evaluate_item(q, share, state);
+      item_thread_[q] = static_cast<std::uint32_t>(t);
+      state.work_done += double(item_cost_[q]);
+    };
     for (int s = t; s < shares; s += team) {
       ForceShare& share = shares_[s];
-      auto run_pair_item = [&](std::size_t q) {
-        // Just ahead of the item, so that the zeroed lines are still in cache when its loads come.
-        zero_direct_loads(share, std::size_t{pair_item_reach_[q].last} + 1);
-        (this->*gather_pairs)(q, share, state);
-        evaluate_item(q, share, state);
-        item_thread_[q] = static_cast<std::uint32_t>(t);
-        state.work_done += double(item_cost_[q]);
-      };
       const std::size_t own_first = s > 0 ? contested_[s].last : 0;
       const std::size_t own_last = s + 1 < shares ? contested_[s + 1].first : pair_items_;
-      for (std::size_t q = own_first; q < own_last; ++q) run_pair_item(q);
-      // Then the contested items at its cuts, from the end next to its own (plan_work).
-      auto take_contested = [&](int cut, bool from_below) {
-        const std::size_t first = contested_[cut].first, count = contested_[cut].last - first;
-        for (std::size_t k; (k = take_from_end(contested_claims_[cut], count, from_below)) < count;)
-          run_pair_item(first + k);
-      };
-      if (s + 1 < shares) take_contested(s + 1, true);
-      if (s > 0) take_contested(s, false);
+      for (std::size_t q = own_first; q < own_last; ++q) run_pair_item(s, q);
       zero_direct_loads(share, share.direct_last);  // those no pair item reaches (walls only, or none)
       for (std::size_t q = wall_item_split_[s]; q < wall_item_split_[s + 1]; ++q) {
         gather_wall_contacts(q, share, state);
@@ -684,12 +677,32 @@ void Simulation::compute_forces(ThenMove then) {
         item_thread_[q] = static_cast<std::uint32_t>(t);
       }
     }
+    // The contested items at its shares' cuts, from the end next to its own (plan_work).
+    auto take_contested = [&] {
+      for (int s = t; s < shares; s += team) {
+        auto take = [&](int cut, bool from_below) {
+          const std::size_t first = contested_[cut].first, count = contested_[cut].last - first;
+          for (std::size_t k; (k = take_from_end(contested_claims_[cut], count, from_below)) < count;)
+            run_pair_item(s, first + k);
+        };
+        if (s + 1 < shares) take(s + 1, true);
+        if (s > 0) take(s, false);
+      }
+    };
+    // With one thread the early runs are the whole regions, the contested items' particles
+    // included, so those items come first. On several, no early run holds a particle that a
+    // contested item reaches (each cut lies between two threads' shares, whose windows both
+    // cover its items), so they come last, and the pool evens out the threads' items and early
+    // runs together: taken before the early runs, it evened out the items only, and in a phase
+    // with slow handoffs thread 0 waited 5-8% of the passes for thread 1's larger early run.
+    if (team == 1) take_contested();
     // The particles of the thread's regions that no other thread's share reaches, summed and
     // moved while the others finish their shares (plan_sums).
     bool own_failed = false;
     for (int s = t; s < shares; s += team) own_failed = own_failed || share_failed(shares_[s]);
     if (!own_failed)
       for (int r = t; r < shares; r += team) sum_forces(then, early_run_[r].first, early_run_[r].last, state);
+    if (team > 1) take_contested();
     state.share_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - items_start).count();
 #pragma omp barrier
 #pragma omp single
