@@ -10,10 +10,11 @@
 // groups, do not depend on the split (the wall items are fixed chunks of each wall's list). And
 // since 1 and 2 threads would agree even if both lost a contact the same way, every particle's
 // force and torque is checked against the sum of the kept contact records, to within the grid's
-// rounding (with 1 to 4 threads). Without contact records (each thread's scratch batch reused item after item) the
-// run is bitwise the same again. The threads' waits at the force pass's barrier are accounted
-// (Simulation::thread_waits). The energy ledger and the time-step error estimate, which read the
-// contacts on the threads of the step, are bitwise the same on 1, 2 and 3, split either way.
+// rounding (with 1 to 4 threads). Without contact records (each thread's scratch batch reused
+// item after item) the run is bitwise the same again. The threads' waits at the force pass's
+// barrier are accounted (Simulation::thread_waits). The energy ledger and the time-step error
+// estimate, which read the contacts on the threads of the step, are bitwise the same on 1, 2 and
+// 3 threads, split either way.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -114,6 +115,12 @@ Outcome run(int threads, Integrator integrator, int steps, bool records = true, 
   return out;
 }
 
+/// How a run splits its work: on how many threads, and whether by measured speed.
+struct Split {
+  int threads;
+  bool balance_by_time;
+};
+
 /// A run with the work split otherwise than `one`'s: the same trajectory, bitwise, from exact
 /// force sums, and the same sums over the contacts, bitwise: the work items, and so the contact
 /// groups, do not depend on the split (the wall items are fixed chunks of each wall's list).
@@ -174,12 +181,8 @@ TEST_CASE("Threads: every particle's force and torque is the sum of its contacts
   // the share's items reach; the sum adds the buffers that cover a particle. Summed here instead in
   // one loop over the kept contact records, particle by particle: a contact lost or added twice by
   // a share's window, its region or the sum would show as a difference of a whole contact force.
-  struct Case {
-    int threads;
-    bool balance_by_time;
-  };
   // 4 threads: four regions and three late zones between them, threads 1 and 2 in two zones each.
-  for (const Case c : {Case{1, false}, Case{2, false}, Case{3, false}, Case{4, false}, Case{2, true}}) {
+  for (const Split c : {Split{1, false}, Split{2, false}, Split{3, false}, Split{4, false}, Split{2, true}}) {
     INFO(c.threads << " threads" << (c.balance_by_time ? ", split by measured speed" : ""));
     auto sim = mill_like_scene(c.threads, Integrator::velocity_verlet, true, c.balance_by_time);
     for (int s = 0; s < 200; ++s) sim->step();  // past rebuilds and a spatial sort
@@ -547,11 +550,7 @@ TEST_CASE("Threads: the energy ledger and the time-step error estimate are the s
   REQUIRE(one.normal_damping_J > 0.0);
   REQUIRE(one.friction_J > 0.0);
   CHECK(f1.approach_speed_m_per_s > 0.0);
-  struct Case {
-    int threads;
-    bool balance_by_time;
-  };
-  for (const Case c : {Case{2, false}, Case{2, true}, Case{3, false}}) {
+  for (const Split c : {Split{2, false}, Split{2, true}, Split{3, false}}) {
     INFO(c.threads << " threads" << (c.balance_by_time ? ", split by measured speed" : ""));
     const Observed other = observe(c.threads, c.balance_by_time);
     const FastestImpact& f2 = other.fastest;

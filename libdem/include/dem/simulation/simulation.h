@@ -392,7 +392,7 @@ class Simulation {
   std::vector<std::uint32_t> wall_item_first_particle_;  ///< by wall item
   std::size_t wall_items_rebuild_ = ~std::size_t{0};
   std::vector<std::size_t> item_split_;      ///< share s has items_[item_split_[s], item_split_[s + 1]) ...
-  std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items of its region here
+  std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items that start in its region here
   std::vector<std::uint32_t> item_thread_;     ///< the thread that evaluated each item in the last pass
   /// The items by that thread, in the order of items_: thread t's are
   /// items_by_thread_[thread_items_start_[t] .. thread_items_start_[t + 1]).
