@@ -416,9 +416,11 @@ void Simulation::plan_work() {
   items_.insert(items_.end(), wall_items_.begin(), wall_items_.end());
   wall_item_split_.assign(shares + 1, items_.size());
   wall_item_split_[0] = pair_items_;
-  for (std::size_t q = 0, r = 1; q < wall_items_.size(); ++q)
-    for (; r < std::size_t(shares) && wall_item_first_particle_[q] >= region_start_[r]; ++r)
-      wall_item_split_[r] = pair_items_ + q;
+  const auto& lists = neighbours_->wall_candidates();
+  for (std::size_t q = 0, r = 1; q < wall_items_.size(); ++q) {
+    const std::uint32_t first = lists[wall_items_[q].wall][wall_items_[q].begin].i;
+    for (; r < std::size_t(shares) && first >= region_start_[r]; ++r) wall_item_split_[r] = pair_items_ + q;
+  }
 }
 
 void Simulation::refresh_wall_items() {
@@ -446,8 +448,6 @@ void Simulation::refresh_wall_items() {
     const std::uint32_t ia = first_particle(a), ib = first_particle(b);
     return ia != ib ? ia < ib : a.wall < b.wall;
   });
-  wall_item_first_particle_.resize(wall_items_.size());
-  for (std::size_t q = 0; q < wall_items_.size(); ++q) wall_item_first_particle_[q] = first_particle(wall_items_[q]);
   wall_items_rebuild_ = neighbours_->rebuild_count();
 }
 
