@@ -226,7 +226,7 @@ void Simulation::apply_motions() {
   // docs/performance.md, "Eighteenth session").
   const int threads = threads_for_step(), shares = force_shares();
   bool moved = false;
-  if (threads > 1 && region_start_.size() == std::size_t(shares) + 1 && region_start_.back() == p.size()) {
+  if (threads > 1 && regions_cover_store()) {
     std::exception_ptr error;  // a user's motion may throw: kept, and thrown after the region
 #pragma omp parallel num_threads(threads) reduction(|| : moved)
     {
@@ -283,7 +283,7 @@ void Simulation::kick_drift_half() {
   const int threads = threads_for_step(), shares = force_shares();
   if (threads == 1) {
     for (std::size_t k = 0; k < n; ++k) moved = move(k) || moved;
-  } else if (region_start_.size() == std::size_t(shares) + 1 && region_start_.back() == n) {
+  } else if (regions_cover_store()) {
     // Each thread moves the regions of the shares it ran in the last force pass (thread t runs
     // shares t, t + team, ...): their particles are in its core's cache, and the next pass runs
     // them there again. Halves by count would send the particles between the two boundaries

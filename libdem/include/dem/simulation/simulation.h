@@ -361,6 +361,11 @@ class Simulation {
   void sum_forces(ThenMove then, std::size_t first, std::size_t last, ThreadState& state);
   /// Runs of items, each with its buffer: at least two, so that one thread and two add the same way.
   int force_shares() const { return std::max(2, thread_count()); }
+  /// Whether the last force pass's regions (region_start_) are those of force_shares() shares
+  /// over the whole store, so that the moves can run on the threads that ran them.
+  bool regions_cover_store() const {
+    return region_start_.size() == std::size_t(force_shares()) + 1 && region_start_.back() == particles_.size();
+  }
   std::size_t group_index(std::size_t item, int interaction) const { return item * interactions_.size() + interaction; }
 
   SimulationSettings settings_;
