@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <utility>
 
 #include "dem/accounting/contact_statistics.h"
 #include "dem/accounting/layer_velocity_profile.h"
@@ -240,6 +241,37 @@ TEST_CASE("Histogram: every value lands in the bin of the binary search, on even
   }
 }
 
+TEST_CASE("Histogram: tallies counted apart and added give the counts of adding every value",
+          "[accounting][statistics]") {
+  // Three tallies take every third value, out-of-range ones included; added to a histogram in
+  // reverse order, they give the counts of one that added every value itself, and leave its sums.
+  const std::vector<double> edges = log_edges(1e-3, 1e1, 12);
+  Histogram direct("direct", edges), tallied("tallied", edges);
+  tallied.add(0.5, 7.0);  // a sum of its own, which the tallies must leave alone
+  direct.add(0.5);
+  std::vector<HistogramTally> tallies(3, tallied.empty_tally());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> exponent(-4.0, 2.0);
+  for (int k = 0; k < 3000; ++k) {
+    const double x = k % 97 == 0 ? std::nan("") : std::pow(10.0, exponent(rng));
+    direct.add(x);
+    const std::size_t bin = tallied.count(x, tallies[k % 3]);
+    CHECK(bin == (bin_index(edges, x) ? *bin_index(edges, x) : tallied.bins()));
+  }
+  for (int t = 2; t >= 0; --t) tallied.add(tallies[t]);
+  CHECK(tallied.counts() == direct.counts());
+  CHECK(tallied.underflow() == direct.underflow());
+  CHECK(tallied.overflow() == direct.overflow());
+  REQUIRE(direct.underflow() > 100);
+  REQUIRE(direct.overflow() > 100);
+  CHECK(tallied.sums()[bin_index(edges, 0.5).value()] == 7.0);
+  tallies[0].clear();
+  CHECK(tallies[0].counts == std::vector<std::uint64_t>(12, 0));
+  CHECK(tallies[0].underflow + tallies[0].overflow == 0);
+  CHECK_THROWS_WITH(tallied.add(Histogram("other", {0.0, 1.0}).empty_tally()),
+                    Catch::Contains("tallied: a tally of 1 bins added to 12"));
+}
+
 TEST_CASE("Histogram: bins, edges and bad input", "[accounting][statistics]") {
   Histogram h("test", {0.0, 1.0, 2.0});
   for (double x : {-0.5, 0.0, 0.5, 1.0, 2.0, 2.5, std::nan("")}) h.add(x, 2 * x);
@@ -267,9 +299,9 @@ TEST_CASE("Histogram: bins, edges and bad input", "[accounting][statistics]") {
 TEST_CASE("Contact statistics: the force pass's samples are those of the records, contact by contact, on two threads",
           "[accounting][statistics]") {
   // A lattice of balls, slightly overlapping, settling in a pot around a turning blade: ball-ball,
-  // ball-blade and ball-wall contacts in many groups, on two threads. The reference adds every
-  // sampled step's records in Simulation::for_each_contact's order, as the statistics did before
-  // they read the pass.
+  // ball-blade and ball-wall contacts in many groups, on two threads. The reference adds each
+  // sampled step's records group by group (Simulation::for_each_contact_in_group), then the
+  // groups' sums in group order, as the statistics do.
   SimulationSettings settings{1e-6, Integrator::forward_euler, {0, 0, -9.81}, 0.0};
   settings.threads = 2;
   settings.min_work_per_thread = 0;
@@ -309,30 +341,41 @@ TEST_CASE("Contact statistics: the force pass's samples are those of the records
   ContactCounts counts;
   double normal_by_kind[3] = {}, tangential_by_kind[3] = {}, ratio_sum = 0.0;
   std::uint64_t ratios = 0;
-  Histogram normal("n", stats_settings.normal_force_edges_N), blade_force("b", stats_settings.blade_radius_edges_m);
+  Histogram normal("n", stats_settings.normal_force_edges_N), tangential("t", stats_settings.tangential_force_edges_N),
+      ratio("r", stats_settings.force_ratio_edges), blade_force("b", stats_settings.blade_radius_edges_m);
   for (int s = 0; s < 60; ++s) {
     sim->step();
     in_pass.observe(*sim);
     if (!stats_settings.schedule.due(*sim)) continue;
     ++samples;
     const ParticleStore& p = sim->particles();
-    sim->for_each_contact([&](const ContactRef& ref, const ContactKinematics&, const ContactResult& res) {
-      const ContactKind kind = contact_kind(p, ref);
-      (kind == ContactKind::ball_ball ? counts.ball_ball : kind == ContactKind::ball_blade ? counts.ball_blade
-                                                                                          : counts.ball_wall)++;
-      const double fn = res.normal_force_N, ft = res.tangential_force_N.norm();
-      normal_by_kind[int(kind)] += fn;
-      tangential_by_kind[int(kind)] += ft;
-      normal.add(fn);
-      if (fn > 0.0) {
-        ratio_sum += ft / fn;
-        ++ratios;
+    for (std::size_t g = 0; g < sim->contact_group_count(); ++g) {
+      double group_normal[3] = {}, group_tangential[3] = {}, group_ratio = 0.0;
+      sim->for_each_contact_in_group(g, [&](const ContactRef& ref, const ContactKinematics&, const ContactResult& res) {
+        const ContactKind kind = contact_kind(p, ref);
+        (kind == ContactKind::ball_ball ? counts.ball_ball : kind == ContactKind::ball_blade ? counts.ball_blade
+                                                                                            : counts.ball_wall)++;
+        const double fn = res.normal_force_N, ft = res.tangential_force_N.norm();
+        group_normal[int(kind)] += fn;
+        group_tangential[int(kind)] += ft;
+        normal.add(fn);
+        tangential.add(ft);
+        if (fn > 0.0) {
+          ratio.add(ft / fn);
+          group_ratio += ft / fn;
+          ++ratios;
+        }
+        if (kind == ContactKind::ball_blade) {
+          const std::uint32_t b = p.motion[ref.i] == Motion::prescribed ? ref.i : ref.j;
+          blade_force.add(stats_settings.axis.radial_distance_m(p.position_m[b]), fn);
+        }
+      });
+      for (int kind = 0; kind < 3; ++kind) {
+        normal_by_kind[kind] += group_normal[kind];
+        tangential_by_kind[kind] += group_tangential[kind];
       }
-      if (kind == ContactKind::ball_blade) {
-        const std::uint32_t b = p.motion[ref.i] == Motion::prescribed ? ref.i : ref.j;
-        blade_force.add(stats_settings.axis.radial_distance_m(p.position_m[b]), fn);
-      }
-    });
+      ratio_sum += group_ratio;
+    }
   }
   REQUIRE(sim->threads_used() == 2);
   REQUIRE(sim->contact_group_count() > 4 * sim->interactions().size());
@@ -352,8 +395,17 @@ TEST_CASE("Contact statistics: the force pass's samples are those of the records
   CHECK(in_pass.mean_tangential_force_N() == tangential_sum / contacts);
   CHECK(in_pass.mean_normal_force_N(ContactKind::ball_blade) == normal_by_kind[1] / double(counts.ball_blade));
   CHECK(in_pass.mean_force_ratio() == ratio_sum / double(ratios));
-  CHECK(in_pass.normal_force().counts() == normal.counts());
-  CHECK(in_pass.normal_force().sums() == normal.sums());
+  // The distributions' counts, added thread by thread (HistogramTally), and their out-of-range ones.
+  for (const auto& [kept, reference] : {std::pair{&in_pass.normal_force(), &normal},
+                                        std::pair{&in_pass.tangential_force(), &tangential},
+                                        std::pair{&in_pass.force_ratio(), &ratio}}) {
+    INFO(reference->name());
+    CHECK(kept->counts() == reference->counts());
+    CHECK(kept->underflow() == reference->underflow());
+    CHECK(kept->overflow() == reference->overflow());
+    CHECK(kept->sums() == reference->sums());
+  }
+  REQUIRE(normal.total() > 1000);
   REQUIRE(in_pass.blade_normal_force());
   CHECK(in_pass.blade_normal_force()->counts() == blade_force.counts());
   CHECK(in_pass.blade_normal_force()->sums() == blade_force.sums());

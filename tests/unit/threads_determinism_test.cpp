@@ -14,7 +14,8 @@
 // item after item) the run is bitwise the same again. The threads' waits at the force pass's
 // barrier are accounted (Simulation::thread_waits). The energy ledger and the time-step error
 // estimate, which read the contacts on the threads of the step, are bitwise the same on 1, 2 and
-// 3 threads, split either way.
+// 3 threads, split either way; so are the contact statistics and the layer velocities, whose
+// samples run on those threads too.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -23,7 +24,9 @@
 #include <memory>
 #include <random>
 
+#include "dem/accounting/contact_statistics.h"
 #include "dem/accounting/energy_ledger.h"
+#include "dem/accounting/layer_velocity_profile.h"
 #include "dem/accounting/timestep_error_estimate.h"
 #include "dem/contact/contact_law_spec.h"
 #include "dem/core/error.h"
@@ -566,5 +569,71 @@ TEST_CASE("Threads: the energy ledger and the time-step error estimate are the s
                              &B::translational_kinetic_change_J, &B::rotational_kinetic_change_J, &B::elastic_change_J,
                              &B::normal_damping_J, &B::tangential_damping_J, &B::friction_J})
       CHECK(two.*field == one.*field);
+  }
+}
+
+TEST_CASE("Threads: the contact statistics and the layer velocities are the same on 1, 2 and 3 threads, bitwise",
+          "[simulation][threads][statistics]") {
+  // Their samples run on the step's threads: the statistics' sums by contact group and their
+  // histograms' counts by thread, the layer velocities' sums by block of particles, then in order.
+  struct Observed {
+    ContactCounts counts;
+    std::vector<double> means;
+    std::vector<std::vector<std::uint64_t>> histogram_counts;
+    std::vector<double> blade_sums;
+    std::vector<LayerVelocity> layers;
+  };
+  auto observe = [](int threads, bool balance_by_time) {
+    auto sim = mill_like_scene(threads, Integrator::forward_euler, false, balance_by_time);
+    ContactStatisticsSettings stats_settings;
+    stats_settings.schedule = {3, 0.0, 1.0};
+    stats_settings.blade_radius_edges_m = linear_edges(2.5e-3, 29.5e-3, 9);
+    ContactStatistics statistics(stats_settings);
+    sim->add_contact_observer(statistics);
+    LayerVelocityProfile layers({stats_settings.schedule, StirrerAxis{}, {0.0, 0.006, 0.012, 0.03}});
+    for (int s = 0; s < 90; ++s) {
+      sim->step();
+      statistics.observe(*sim);
+      layers.observe(*sim);
+    }
+    REQUIRE(sim->threads_used() == threads);
+    REQUIRE(statistics.samples() == 30);
+    Observed o;
+    o.counts = statistics.counts();
+    o.means = {statistics.mean_contacts_per_ball(), statistics.mean_normal_force_N(),
+               statistics.mean_tangential_force_N(), statistics.mean_force_ratio(),
+               statistics.mean_normal_force_N(ContactKind::ball_blade),
+               statistics.mean_tangential_force_N(ContactKind::ball_wall)};
+    for (const Histogram* h : {&statistics.normal_force(), &statistics.tangential_force(), &statistics.force_ratio()}) {
+      o.histogram_counts.push_back(h->counts());
+      o.histogram_counts.push_back({h->underflow(), h->overflow()});
+    }
+    REQUIRE(statistics.blade_normal_force());
+    o.blade_sums = statistics.blade_normal_force()->sums();
+    for (std::size_t l = 0; l < layers.layers(); ++l) o.layers.push_back(layers.layer(l));
+    return o;
+  };
+  const Observed one = observe(1, false);
+  REQUIRE(one.counts.ball_ball > 1000);
+  REQUIRE(one.counts.ball_blade > 0);
+  REQUIRE(one.counts.ball_wall > 100);
+  REQUIRE(one.layers[0].ball_samples > 1000);
+  for (const Split c : {Split{2, false}, Split{2, true}, Split{3, false}}) {
+    INFO(c.threads << " threads" << (c.balance_by_time ? ", split by measured speed" : ""));
+    const Observed other = observe(c.threads, c.balance_by_time);
+    CHECK(other.counts.ball_ball == one.counts.ball_ball);
+    CHECK(other.counts.ball_blade == one.counts.ball_blade);
+    CHECK(other.counts.ball_wall == one.counts.ball_wall);
+    CHECK(other.means == one.means);
+    CHECK(other.histogram_counts == one.histogram_counts);
+    CHECK(other.blade_sums == one.blade_sums);
+    for (std::size_t l = 0; l < one.layers.size(); ++l) {
+      INFO("layer " << l);
+      CHECK(other.layers[l].ball_samples == one.layers[l].ball_samples);
+      for (auto field : {&LayerVelocity::mean_m_per_s, &LayerVelocity::rms_m_per_s})
+        for (auto component : {&CylindricalComponents::radial, &CylindricalComponents::circumferential,
+                               &CylindricalComponents::axial})
+          CHECK((other.layers[l].*field).*component == (one.layers[l].*field).*component);
+    }
   }
 }

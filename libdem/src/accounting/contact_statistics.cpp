@@ -44,8 +44,10 @@ ContactStatistics::ContactStatistics(ContactStatisticsSettings settings)
 }
 
 std::size_t ContactStatistics::memory_bytes() const {
-  std::size_t bytes = heap_bytes(groups_);
-  for (const GroupForces& g : groups_) bytes += heap_bytes(g.contacts);
+  std::size_t bytes = heap_bytes(groups_) + heap_bytes(group_sums_) + heap_bytes(slot_tallies_);
+  for (const GroupForces& g : groups_) bytes += heap_bytes(g.contacts) + heap_bytes(g.blade_contacts);
+  for (const SlotTallies& t : slot_tallies_)
+    bytes += heap_bytes(t.normal.counts) + heap_bytes(t.tangential.counts) + heap_bytes(t.ratio.counts);
   auto histogram_bytes = [](const Histogram& h) { return heap_bytes(h.edges()) + heap_bytes(h.counts()) + heap_bytes(h.sums()); };
   bytes += histogram_bytes(normal_force_) + histogram_bytes(tangential_force_) + histogram_bytes(force_ratio_);
   if (blade_normal_force_) bytes += histogram_bytes(*blade_normal_force_);
@@ -73,11 +75,13 @@ void ContactStatistics::observe_group(const Simulation& sim, const ObservedConta
   GroupForces& g = groups_[group.index];
   fit_room_with_headroom(g.contacts, group.size);  // as the ledger's kick terms
   if (g.contacts.size() < group.size) g.contacts.resize(group.size);
+  g.blade_contacts.clear();
   for (std::size_t k = 0; k < group.size; ++k) {
     const ContactRef& ref = group.refs[k];
     const ContactKind kind = contact_kind(p, ref);
     const std::uint32_t blade = p.motion[ref.i] == Motion::prescribed ? ref.i : ref.j;
     g.contacts[k] = {normal[k], Vec3(tx[k], ty[k], tz[k]).norm(), blade, kind};
+    if (kind == ContactKind::ball_blade && blade_normal_force_) g.blade_contacts.push_back(static_cast<std::uint32_t>(k));
   }
   g.count = group.size;
 }
@@ -87,28 +91,63 @@ void ContactStatistics::sample(const Simulation& sim) {
                             " (they keep the steps their schedule may sample); add them to the simulation "
                             "(Simulation::add_contact_observer) before the first step");
   const ParticleStore& p = sim.particles();
-  ContactCounts counts;
-  // In group order, each group's contacts in its order: the order of Simulation::for_each_contact,
-  // the same on any number of threads.
-  for (const GroupForces& g : groups_)
+  // Each group on the thread that evaluated it: its force sums apart, added in group order below,
+  // so the same on any number of threads; the histograms' counts, integers, into the thread's
+  // own tallies. (On one thread, this loop over every contact took 3% of the two-thread driver's
+  // time while the other thread waited; docs/performance.md, "Twentieth session".)
+  group_sums_.assign(groups_.size(), GroupSums{});
+  if (slot_tallies_.size() != std::size_t(sim.contact_group_slots()))
+    slot_tallies_.assign(sim.contact_group_slots(), {normal_force_.empty_tally(), tangential_force_.empty_tally(),
+                                                     force_ratio_.empty_tally()});
+  sim.for_each_contact_group_on_threads([&](std::size_t group, int slot) {
+    const GroupForces& g = groups_[group];
+    SlotTallies& t = slot_tallies_[slot];
+    GroupSums s;
     for (std::size_t k = 0; k < g.count; ++k) {
       const ContactForces& c = g.contacts[k];
-      add(counts, c.kind);
-      ForceSums& sums = by_kind_[static_cast<std::size_t>(c.kind)];
+      ForceSums& sums = s.by_kind[static_cast<std::size_t>(c.kind)];
       ++sums.contacts;
       sums.normal_N += c.normal_N;
       sums.tangential_N += c.tangential_N;
-      normal_force_.add(c.normal_N);
-      tangential_force_.add(c.tangential_N);
+      normal_force_.count(c.normal_N, t.normal);
+      tangential_force_.count(c.tangential_N, t.tangential);
       if (c.normal_N > 0.0) {
         const double ratio = c.tangential_N / c.normal_N;
-        force_ratio_.add(ratio);
-        ratio_sum_ += ratio;
-        ++ratio_contacts_;
+        force_ratio_.count(ratio, t.ratio);
+        s.ratio_sum += ratio;
+        ++s.ratio_contacts;
       }
-      if (blade_normal_force_ && c.kind == ContactKind::ball_blade)
-        blade_normal_force_->add(settings_.axis.radial_distance_m(p.position_m[c.blade_ball]), c.normal_N);
     }
+    group_sums_[group] = s;
+  });
+  for (SlotTallies& t : slot_tallies_) {
+    normal_force_.add(t.normal);
+    tangential_force_.add(t.tangential);
+    force_ratio_.add(t.ratio);
+    t.normal.clear();
+    t.tangential.clear();
+    t.ratio.clear();
+  }
+  ContactCounts counts;
+  for (std::size_t group = 0; group < groups_.size(); ++group) {
+    const GroupSums& s = group_sums_[group];
+    for (std::size_t kind = 0; kind < by_kind_.size(); ++kind) {
+      by_kind_[kind].contacts += s.by_kind[kind].contacts;
+      by_kind_[kind].normal_N += s.by_kind[kind].normal_N;
+      by_kind_[kind].tangential_N += s.by_kind[kind].tangential_N;
+    }
+    counts.ball_ball += s.by_kind[static_cast<std::size_t>(ContactKind::ball_ball)].contacts;
+    counts.ball_blade += s.by_kind[static_cast<std::size_t>(ContactKind::ball_blade)].contacts;
+    counts.ball_wall += s.by_kind[static_cast<std::size_t>(ContactKind::ball_wall)].contacts;
+    ratio_sum_ += s.ratio_sum;
+    ratio_contacts_ += s.ratio_contacts;
+    // The blade profile's sums in contact order: a few hundred contacts.
+    if (blade_normal_force_)
+      for (std::uint32_t k : groups_[group].blade_contacts) {
+        const ContactForces& c = groups_[group].contacts[k];
+        blade_normal_force_->add(settings_.axis.radial_distance_m(p.position_m[c.blade_ball]), c.normal_N);
+      }
+  }
   counts_ += counts;
   contacts_per_ball_sum_ += counts.per_ball(p.integrated_count());
   ++samples_;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numeric>
 #include <sstream>
+#include <string>
 
 #include "dem/core/error.h"
 
@@ -71,7 +72,7 @@ void validate_edges(const std::string& name, const std::vector<double>& edges) {
 Histogram::Histogram(std::string name, std::vector<double> edges) : name_(std::move(name)), edges_(std::move(edges)) {
   validate_edges(name_, edges_);
   const std::size_t bins = edges_.size() - 1;
-  counts_.assign(bins, 0);
+  tally_.counts.assign(bins, 0);
   sums_.assign(bins, 0.0);
   // Even spacing within 1% of a bin: the guess is then off by at most one bin.
   auto even = [&](auto&& coordinate) {
@@ -100,31 +101,48 @@ std::size_t Histogram::bin_inside(double x) const {
   return b;
 }
 
-void Histogram::add(double x, double value) {
+std::size_t Histogram::count(double x, HistogramTally& tally) const {
   // Binary search over the 71 edges of the contact statistics' histograms took 3% of the
   // driver's samples in a run without the energy ledger, and an optional bin returned through
   // memory stalled on every value outside the edges (docs/performance.md, "Fourteenth session").
   if (!(x >= edges_.front())) {
-    ++underflow_;
-    return;
+    ++tally.underflow;
+    return bins();
   }
   if (x > edges_.back()) {
-    ++overflow_;
-    return;
+    ++tally.overflow;
+    return bins();
   }
   const std::size_t bin = bin_inside(x);
-  ++counts_[bin];
-  sums_[bin] += value;
+  ++tally.counts[bin];
+  return bin;
+}
+
+void Histogram::add(double x, double value) {
+  if (const std::size_t bin = count(x, tally_); bin < bins()) sums_[bin] += value;
+}
+
+void Histogram::add(const HistogramTally& tally) {
+  if (tally.counts.size() != bins())
+    throw InputError(name_ + ": a tally of " + std::to_string(tally.counts.size()) + " bins added to " +
+                     std::to_string(bins()) + " (make it with empty_tally())");
+  for (std::size_t b = 0; b < bins(); ++b) tally_.counts[b] += tally.counts[b];
+  tally_.underflow += tally.underflow;
+  tally_.overflow += tally.overflow;
+}
+
+void HistogramTally::clear() {
+  std::fill(counts.begin(), counts.end(), 0);
+  underflow = overflow = 0;
 }
 
 void Histogram::clear() {
-  std::fill(counts_.begin(), counts_.end(), 0);
+  tally_.clear();
   std::fill(sums_.begin(), sums_.end(), 0.0);
-  underflow_ = overflow_ = 0;
 }
 
-double Histogram::mean(std::size_t bin) const { return counts_[bin] ? sums_[bin] / counts_[bin] : 0.0; }
+double Histogram::mean(std::size_t bin) const { return tally_.counts[bin] ? sums_[bin] / tally_.counts[bin] : 0.0; }
 
-std::uint64_t Histogram::total() const { return std::accumulate(counts_.begin(), counts_.end(), std::uint64_t{0}); }
+std::uint64_t Histogram::total() const { return std::accumulate(tally_.counts.begin(), tally_.counts.end(), std::uint64_t{0}); }
 
 }  // namespace dem

@@ -1,5 +1,7 @@
 #include "dem/accounting/layer_velocity_profile.h"
 
+#include <algorithm>
+
 #include "dem/accounting/histogram.h"
 
 namespace dem {
@@ -10,21 +12,39 @@ LayerVelocityProfile::LayerVelocityProfile(LayerVelocitySettings settings) : set
   sums_.resize(settings_.layer_edges_m.size() - 1);
 }
 
+namespace {
+// The sample's sums run on the last force pass's threads, by blocks of this many particles fixed
+// by the store, each block's sums apart and then added in block order: the same on any number of
+// threads (as the energy ledger's, whose blocks these are).
+constexpr std::size_t particles_per_block = 1024;
+}  // namespace
+
 void LayerVelocityProfile::sample(const Simulation& sim) {
   const ParticleStore& p = sim.particles();
   const StirrerAxis& axis = settings_.axis;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (p.motion[k] != Motion::integrated) continue;
-    const std::optional<std::size_t> layer =
-        bin_index(settings_.layer_edges_m, axis.axial_coordinate_m(p.position_m[k]));
-    if (!layer) continue;
-    const std::optional<CylindricalComponents> c = axis.components(p.position_m[k], p.velocity_m_per_s[k]);
-    if (!c) continue;
-    const Vec3 v(c->radial, c->circumferential, c->axial);
-    Sums& s = sums_[*layer];
-    ++s.n;
-    s.sum += v;
-    s.sum_of_squares += v.cwiseProduct(v);
+  const std::size_t layers = sums_.size();
+  block_sums_.assign(layers * ((p.size() + particles_per_block - 1) / particles_per_block), Sums{});
+  sim.for_each_particle_block_on_threads(particles_per_block, [&](std::size_t b) {
+    Sums* block = block_sums_.data() + b * layers;
+    for (std::size_t k = b * particles_per_block, end = std::min(p.size(), k + particles_per_block); k < end; ++k) {
+      if (p.motion[k] != Motion::integrated) continue;
+      const std::optional<std::size_t> layer =
+          bin_index(settings_.layer_edges_m, axis.axial_coordinate_m(p.position_m[k]));
+      if (!layer) continue;
+      const std::optional<CylindricalComponents> c = axis.components(p.position_m[k], p.velocity_m_per_s[k]);
+      if (!c) continue;
+      const Vec3 v(c->radial, c->circumferential, c->axial);
+      Sums& s = block[*layer];
+      ++s.n;
+      s.sum += v;
+      s.sum_of_squares += v.cwiseProduct(v);
+    }
+  });
+  for (std::size_t e = 0; e < block_sums_.size(); ++e) {
+    Sums& s = sums_[e % layers];
+    s.n += block_sums_[e].n;
+    s.sum += block_sums_[e].sum;
+    s.sum_of_squares += block_sums_[e].sum_of_squares;
   }
   ++samples_;
 }

@@ -112,8 +112,22 @@ class ContactStatistics final : public ContactPassObserver {
   struct alignas(64) GroupForces {
     std::vector<ContactForces> contacts;  ///< [0, count) hold the pass's; kept between passes
     std::size_t count = 0;
+    std::vector<std::uint32_t> blade_contacts;  ///< the ball-blade ones among them, for the blade profile
   };
   std::vector<GroupForces> groups_;
+  /// A sample's sums over one group (sample), added in group order.
+  struct GroupSums {
+    std::array<ForceSums, 3> by_kind{};
+    double ratio_sum = 0.0;
+    std::uint64_t ratio_contacts = 0;
+  };
+  std::vector<GroupSums> group_sums_;
+  /// A sample's counts of the three distributions by slot of the groups' threads
+  /// (Simulation::for_each_contact_group_on_threads), added to them at its end.
+  struct alignas(64) SlotTallies {
+    HistogramTally normal, tangential, ratio;
+  };
+  std::vector<SlotTallies> slot_tallies_;
   std::optional<std::uint64_t> kept_pass_step_;  ///< step_count() during the last pass kept
   bool keeping_ = false;                         ///< whether the pass under way is kept
 

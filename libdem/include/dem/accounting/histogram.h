@@ -21,6 +21,15 @@ std::vector<double> linear_edges(double lower, double upper, std::size_t bins);
 /// n + 1 edges of n bins equal in log on [lower, upper], lower > 0 (forces spread over decades).
 std::vector<double> log_edges(double lower, double upper, std::size_t bins);
 
+/// A histogram's bin counts kept apart from it, by one thread say, then added to it
+/// (Histogram::add(const HistogramTally&)): integers, so the order of the additions does not
+/// matter. Sized by Histogram::empty_tally().
+struct HistogramTally {
+  std::vector<std::uint64_t> counts;
+  std::uint64_t underflow = 0, overflow = 0;
+  void clear();
+};
+
 class Histogram {
  public:
   /// Throws InputError naming `name` on bad edges (validate_edges).
@@ -29,17 +38,24 @@ class Histogram {
   /// Counts x in its bin_index() and adds `value` to that bin's sum; x below the edges (or NaN)
   /// counts as underflow, above them as overflow.
   void add(double x, double value = 0.0);
+  /// Counts x in `tally` (of empty_tally()) as add(x) counts it here, with no value; returns
+  /// its bin, or bins() outside the edges.
+  std::size_t count(double x, HistogramTally& tally) const;
+  /// Adds a tally's counts; the sums stay as they are (a tally carries no values). Throws
+  /// InputError on a tally of another number of bins.
+  void add(const HistogramTally& tally);
+  HistogramTally empty_tally() const { return {std::vector<std::uint64_t>(bins(), 0)}; }
   void clear();
 
   const std::string& name() const { return name_; }
   const std::vector<double>& edges() const { return edges_; }
-  std::size_t bins() const { return counts_.size(); }
-  const std::vector<std::uint64_t>& counts() const { return counts_; }
+  std::size_t bins() const { return sums_.size(); }
+  const std::vector<std::uint64_t>& counts() const { return tally_.counts; }
   const std::vector<double>& sums() const { return sums_; }
   /// sums()[b] / counts()[b], 0 for an empty bin.
   double mean(std::size_t bin) const;
-  std::uint64_t underflow() const { return underflow_; }
-  std::uint64_t overflow() const { return overflow_; }
+  std::uint64_t underflow() const { return tally_.underflow; }
+  std::uint64_t overflow() const { return tally_.overflow; }
   /// Entries inside the edges.
   std::uint64_t total() const;
 
@@ -54,9 +70,8 @@ class Histogram {
   enum class Spacing { uneven, linear, logarithmic } spacing_ = Spacing::uneven;
   double bins_per_unit_ = 0.0;  ///< per unit of x - edges.front(), or of log2(x / edges.front())
   double log2_lower_ = 0.0;     ///< log2(edges.front()) of logarithmic edges
-  std::vector<std::uint64_t> counts_;
+  HistogramTally tally_;
   std::vector<double> sums_;
-  std::uint64_t underflow_ = 0, overflow_ = 0;
 };
 
 }  // namespace dem

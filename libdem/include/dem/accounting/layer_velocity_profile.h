@@ -49,6 +49,7 @@ class LayerVelocityProfile {
   LayerVelocitySettings settings_;
   std::uint64_t samples_ = 0;
   std::vector<Sums> sums_;
+  std::vector<Sums> block_sums_;  ///< scratch of sample: by block of particles, then layer
 };
 
 }  // namespace dem

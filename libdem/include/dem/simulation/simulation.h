@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <exception>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "dem/contact/contact_law.h"
@@ -173,26 +174,34 @@ class Simulation {
   /// Calls part(group) once for every group, on the last force pass's threads (OpenMP), each
   /// group on the thread that evaluated its contacts, whose core still holds much of them:
   /// for observers that keep a result per group and add them in group order (the same on any
-  /// number of threads). part may write only what belongs to its group. (The driver with every
-  /// output on two threads took 1.09 times as long with the groups split evenly by count, 1.3
-  /// times with them handed out in turn; docs/performance.md, "Fourteenth session".)
+  /// number of threads). part may write only what belongs to its group, or, called as
+  /// part(group, slot), also what belongs to its slot: 0 .. contact_group_slots() - 1, one run of
+  /// groups each, never two at once (for integer tallies, added in any order). (The driver with
+  /// every output on two threads took 1.09 times as long with the groups split evenly by count,
+  /// 1.3 times with them handed out in turn; docs/performance.md, "Fourteenth session".)
   template <class Part>
   void for_each_contact_group_on_threads(Part&& part) const {
     const std::size_t interactions = interactions_.size();
-    const int threads = static_cast<int>(thread_items_start_.size()) - 1;
-    auto run = [&](int t) {
-      for (std::size_t k = thread_items_start_[t]; k < thread_items_start_[t + 1]; ++k)
-        for (std::size_t g = 0; g < interactions; ++g) part(group_index(items_by_thread_[k], static_cast<int>(g)));
+    const int slots = contact_group_slots();
+    auto call = [&](std::size_t group, int slot) {
+      if constexpr (std::is_invocable_v<Part&, std::size_t, int>) part(group, slot);
+      else part(group);
     };
-    if (threads <= 1) {
-      for (std::size_t g = 0; g < contact_group_count(); ++g) part(g);
+    if (slots == 1) {
+      for (std::size_t g = 0; g < contact_group_count(); ++g) call(g, 0);
       return;
     }
+    auto run = [&](int t) {
+      for (std::size_t k = thread_items_start_[t]; k < thread_items_start_[t + 1]; ++k)
+        for (std::size_t g = 0; g < interactions; ++g) call(group_index(items_by_thread_[k], static_cast<int>(g)), t);
+    };
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
+#pragma omp parallel for schedule(static, 1) num_threads(slots)
 #endif
-    for (int t = 0; t < threads; ++t) run(t);
+    for (int t = 0; t < slots; ++t) run(t);
   }
+  /// The slots of for_each_contact_group_on_threads: the last force pass's threads (at least 1).
+  int contact_group_slots() const { return std::max(1, static_cast<int>(thread_items_start_.size()) - 1); }
   /// The records of one group (throws as for_each_contact does without them).
   template <class F>
   void for_each_contact_in_group(std::size_t group, F&& f) const {
