@@ -333,6 +333,9 @@ void Simulation::plan_work() {
   std::vector<std::size_t>& cost = item_cost_;
   cost.resize(pair_items_);
   const bool known = last_pair_items == pair_items_ && item_totals_.size() >= pair_items_;
+  const bool walls_known = wall_items_rebuild_ == neighbours_->rebuild_count() &&
+                           item_totals_.size() == last_pair_items + wall_items_.size();
+  refresh_wall_items();
   // An item's region starts at its first particle (the list is in cell order, so it grows along
   // the items; kept non-decreasing where a move since the last sort breaks that).
   std::vector<std::uint32_t>& start = item_first_particle_;
@@ -341,14 +344,19 @@ void Simulation::plan_work() {
     cost[q] = items_[q].end - items_[q].begin + (known ? contact_cost * item_totals_[q].pair_contacts : 0);
     start[q] = std::max(pairs[items_[q].begin].i, q == 0 ? 0u : start[q - 1]);
   }
-  // Wall candidates (each list in index order) count with the item whose region holds them.
-  for (const std::vector<WallCandidate>& list : neighbours_->wall_candidates()) {
-    std::size_t q = 0;
-    for (const WallCandidate& c : list) {
-      while (q + 1 < pair_items_ && start[q + 1] <= c.i) ++q;
-      if (pair_items_ > 0) cost[q] += wall_candidate_cost + (c.touching ? contact_cost : 0);
+  // A wall item (in the order of its first particle) counts with the pair item whose region holds
+  // that particle: its candidates, and its contacts of the last pass while the wall items are
+  // those of that pass. (Candidate by candidate, this was a walk over every wall's list at every
+  // step, on one thread.)
+  const auto& lists = neighbours_->wall_candidates();
+  if (pair_items_ > 0)
+    for (std::size_t w = 0, q = 0; w < wall_items_.size(); ++w) {
+      const WorkItem& item = wall_items_[w];
+      const std::uint32_t first = lists[item.wall][item.begin].i;
+      while (q + 1 < pair_items_ && start[q + 1] <= first) ++q;
+      cost[q] += wall_candidate_cost * (item.end - item.begin) +
+                 (walls_known ? contact_cost * item_totals_[last_pair_items + w].wall_contacts : 0);
     }
-  }
   std::size_t total = 0;
   for (std::size_t q = 0; q < pair_items_; ++q) total += cost[q];
   work_estimate_ = total;
@@ -410,13 +418,11 @@ void Simulation::plan_work() {
     contested_claims_[b].store(0, std::memory_order_relaxed);
   }
 
-  // The wall items (refresh_wall_items), share r taking those whose first particle lies in its
-  // region: the contact groups of the walls do not follow the split.
-  refresh_wall_items();
+  // The wall items, share r taking those whose first particle lies in its region: the contact
+  // groups of the walls do not follow the split.
   items_.insert(items_.end(), wall_items_.begin(), wall_items_.end());
   wall_item_split_.assign(shares + 1, items_.size());
   wall_item_split_[0] = pair_items_;
-  const auto& lists = neighbours_->wall_candidates();
   for (std::size_t q = 0, r = 1; q < wall_items_.size(); ++q) {
     const std::uint32_t first = lists[wall_items_[q].wall][wall_items_[q].begin].i;
     for (; r < std::size_t(shares) && first >= region_start_[r]; ++r) wall_item_split_[r] = pair_items_ + q;
@@ -448,6 +454,15 @@ void Simulation::refresh_wall_items() {
     const std::uint32_t ia = first_particle(a), ib = first_particle(b);
     return ia != ib ? ia < ib : a.wall < b.wall;
   });
+  // Read, not assumed from the lists' order: a write outside a share's window (fit_share_buffers)
+  // would corrupt memory.
+  wall_item_reach_.assign(wall_items_.size(), IndexRange{~std::uint32_t{0}, 0});
+  for (std::size_t q = 0; q < wall_items_.size(); ++q)
+    for (std::size_t k = wall_items_[q].begin; k < wall_items_[q].end; ++k) {
+      const std::uint32_t i = lists[wall_items_[q].wall][k].i;
+      wall_item_reach_[q].first = std::min(wall_item_reach_[q].first, i);
+      wall_item_reach_[q].last = std::max(wall_item_reach_[q].last, i);
+    }
   wall_items_rebuild_ = neighbours_->rebuild_count();
 }
 
@@ -511,7 +526,6 @@ void Simulation::follow_largest_loads() {
 
 void Simulation::fit_share_buffers() {
   const int shares = force_shares();
-  const auto& lists = neighbours_->wall_candidates();
   shares_.resize(shares);
   for (int r = 0; r < shares; ++r) {
     ForceShare& share = shares_[r];
@@ -523,15 +537,10 @@ void Simulation::fit_share_buffers() {
       first = std::min<std::size_t>(first, pair_item_reach_[q].first);
       last = std::max<std::size_t>(last, pair_item_reach_[q].last + 1);
     }
-    // The wall items hold the candidates of the region as long as each wall's list is in index
-    // order (the rebuild makes it so); their particles are still read here, not assumed: a write
-    // outside the window would corrupt memory, and it costs one pass over a few thousand indices.
-    for (std::size_t q = wall_item_split_[r]; q < wall_item_split_[r + 1]; ++q)
-      for (std::size_t k = items_[q].begin; k < items_[q].end; ++k) {
-        const std::uint32_t i = lists[items_[q].wall][k].i;
-        first = std::min<std::size_t>(first, i);
-        last = std::max<std::size_t>(last, i + 1);
-      }
+    for (std::size_t q = wall_item_split_[r]; q < wall_item_split_[r + 1]; ++q) {
+      first = std::min<std::size_t>(first, wall_item_reach_[q - pair_items_].first);
+      last = std::max<std::size_t>(last, wall_item_reach_[q - pair_items_].last + 1);
+    }
     // Every entry is zero (the sum zeroes what it reads), so the window may move freely.
     share.first_particle = static_cast<std::uint32_t>(first);
     share.force_N.resize(last - first, Vec3::Zero());
@@ -1088,7 +1097,7 @@ double Simulation::gravitational_energy_J() const {
 std::size_t Simulation::memory_bytes() const {
   std::size_t bytes = particles_.memory_bytes() + (neighbours_ ? neighbours_->memory_bytes() : 0) + heap_bytes(groups_) +
                       heap_bytes(shares_) + heap_bytes(prescribed_) + heap_bytes(item_totals_) +
-                      heap_bytes(pair_item_reach_) + heap_bytes(item_cost_) +
+                      heap_bytes(pair_item_reach_) + heap_bytes(wall_item_reach_) + heap_bytes(item_cost_) +
                       heap_bytes(item_first_particle_) + heap_bytes(item_early_particles_) + heap_bytes(share_speed_) +
                       heap_bytes(early_run_) + heap_bytes(plan_runs_) + heap_bytes(late_zones_) + heap_bytes(late_claims_) +
                       heap_bytes(contested_) + heap_bytes(contested_claims_) + heap_bytes(item_thread_) +

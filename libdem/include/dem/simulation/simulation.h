@@ -328,7 +328,7 @@ class Simulation {
   void plan_work();
   /// The lowest and highest particle index of each pair item, kept until the next rebuild.
   void refresh_pair_item_reach();
-  /// The wall items, kept until the next rebuild.
+  /// The wall items and their reach, kept until the next rebuild.
   void refresh_wall_items();
   /// Adds a pass on several threads, of pass_s seconds, to thread_waits_.
   void account_waits(double pass_s);
@@ -403,6 +403,7 @@ class Simulation {
   std::vector<IndexRange> pair_item_reach_;  ///< by pair item, for the list of rebuild pair_item_reach_rebuild_
   std::size_t pair_item_reach_rebuild_ = ~std::size_t{0};
   std::vector<WorkItem> wall_items_;  ///< of the list of rebuild wall_items_rebuild_ (plan_work)
+  std::vector<IndexRange> wall_item_reach_;  ///< by wall item: the particles of its candidates
   std::size_t wall_items_rebuild_ = ~std::size_t{0};
   std::vector<std::size_t> item_split_;      ///< share s has items_[item_split_[s], item_split_[s + 1]) ...
   std::vector<std::size_t> wall_item_split_;  ///< ... and the wall items that start in its region here
