@@ -324,7 +324,8 @@ class Simulation {
   };
   /// Cuts the pair candidates into items, splits them into force_shares() contiguous runs of
   /// about equal estimated cost (candidates, and the contacts of the last step, with the wall
-  /// candidates of their particles), and gives each share the wall items that start in its region.
+  /// items that start at their particles), and gives each share the wall items that start in its
+  /// region.
   void plan_work();
   /// The lowest and highest particle index of each pair item, kept until the next rebuild.
   void refresh_pair_item_reach();
