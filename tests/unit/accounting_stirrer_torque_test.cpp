@@ -1,9 +1,12 @@
 // Stirrer torque and power: none without media; force times lever arm for a ball against a
 // turning blade; the contact loads on the blade and the ledger's stirrer work agree with
-// RotatingBody::torque_about_axis_N_m and drive_power_W.
+// RotatingBody::torque_about_axis_N_m and drive_power_W; BladeTorques, which sums them on the
+// step's threads, agrees with it and is the same on any number of threads.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
+#include "dem/accounting/blade_torques.h"
 #include "dem/accounting/contact_statistics.h"
 #include "dem/accounting/energy_ledger.h"
 #include "support/accounting_scenes.h"
@@ -130,4 +133,63 @@ TEST_CASE("Stirrer: axis torque is the sum of contact point x force over the bla
   CHECK(checked > 1000);
   CHECK(ledger.total().stirrer_work_J == Approx(drive_work).epsilon(1e-12));
   CHECK(ledger.total().friction_J > 0.0);
+}
+
+TEST_CASE("Stirrer: the blades' torques summed on the threads are RotatingBody's, the same on 1, 2 and 3 threads",
+          "[accounting][stirrer][threads]") {
+  // Two blades of 9 balls at two heights in a pot of 3,000 balls settling under gravity, turning
+  // at 600 rpm; spatial sorting on, so that the blades' balls move in the store. BladeTorques adds
+  // each blade's balls by blocks of the store (another order than RotatingBody's, by id), on the
+  // step's threads: to within round-off of RotatingBody's sum, and bitwise the same on any number
+  // of threads.
+  auto run = [](int threads) {
+    ContactLawSpec law;
+    law.normal.incremental = true;
+    law.tangential = {TangentialModel::linear_ratio, 0.2};
+    law.damping.rule = DampingRule::study;
+    law.friction_coefficient = 0.2;
+    SimulationSettings settings{2e-6, Integrator::forward_euler, {0, 0, -9.81}, 3e-4};
+    settings.threads = threads;
+    settings.min_work_per_thread = 0;
+    settings.spatial_sort_every_rebuilds = 1;
+    settings.spatial_sort_min_particles = 1000;
+    auto sim = test::one_material(settings, law);
+    test::add_pot(*sim, 0.03, 0.1);
+    std::vector<double> radii;
+    for (int k = 0; k < 9; ++k) radii.push_back(0.004 + 0.003 * k);
+    const double pitch = 2 * r - 1e-6;
+    const std::vector<const RotatingBody*> blades{&test::add_blade(*sim, radii, r + 2 * pitch, r, {600.0, 0.0}),
+                                                  &test::add_blade(*sim, radii, r + 6 * pitch, r, {-600.0, 0.0})};
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int k = 0; sim->particles().size() < 3018; ++k) {
+      const int i = k % 19, j = (k / 19) % 19, l = k / 361;
+      const Vec3 x(pitch * (i - 9), pitch * (j - 9), r - 1e-6 + pitch * l);
+      bool clear = std::hypot(x.x(), x.y()) < 0.0285;
+      for (const RotatingBody* b : blades)
+        for (ParticleId id : b->ball_ids()) clear = clear && (x - sim->particles().position_m[sim->particles().index_of(id)]).norm() > 2 * r + 5e-5;
+      if (clear) sim->particles().add({-1, 0, r, 3600.0, x, Vec3(u(rng), u(rng), u(rng)) * 0.3});
+    }
+    BladeTorques torques(blades);
+    std::vector<std::vector<double>> measured;
+    std::size_t turning = 0;
+    for (int s = 0; s < 120; ++s) {
+      sim->step();
+      const std::vector<double>& t = torques.measure(*sim);
+      REQUIRE(t.size() == 2);
+      for (std::size_t b = 0; b < 2; ++b) {
+        const double reference = blades[b]->torque_about_axis_N_m(sim->particles());
+        CHECK(std::abs(t[b] - reference) <= 1e-12 * (std::abs(reference) + 1e-9));
+        turning += reference != 0.0;
+      }
+      measured.push_back(t);
+    }
+    REQUIRE(sim->threads_used() == threads);
+    REQUIRE(sim->neighbours().rebuild_count() > 1);
+    REQUIRE(turning > 100);  // the media load the blades at many steps
+    return measured;
+  };
+  const auto one = run(1);
+  CHECK(run(2) == one);
+  CHECK(run(3) == one);
 }

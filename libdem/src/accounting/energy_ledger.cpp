@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <utility>
 
 #include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
@@ -37,7 +38,7 @@ double relative(double error_J, double reference_J) { return error_J == 0.0 ? 0.
 // halves' boundary and the regions' were read from the other core), and the contact groups (each
 // on the thread that evaluated it, Simulation::for_each_contact_group_on_threads), then the
 // parts' sums in order. So the ledger is the same on any number of threads.
-constexpr std::size_t particles_per_block = 1024;
+constexpr std::size_t particles_per_block = Simulation::observer_block_particles;
 }  // namespace
 
 double EnergyBalance::relative_closure_error() const { return relative(closure_error_J(), reference_energy_J()); }
@@ -73,6 +74,30 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
                             "; add it to the simulation (Simulation::add_contact_observer) before the first step");
   const bool verlet = sim.settings().integrator == Integrator::velocity_verlet;
   const double half_dt = 0.5 * sim.settings().time_step_s;
+  // The prescribed balls are looked for again only when the store's layout changes (a reorder
+  // or an added ball): a scan of every ball's motion took a tenth of this function's samples.
+  if (prescribed_layout_ != p.layout_version()) {
+    prescribed_index_.clear();
+    for (std::uint32_t k = 0; k < p.size(); ++k)
+      if (p.motion[k] == Motion::prescribed) prescribed_index_.push_back(k);
+    prescribed_layout_ = p.layout_version();
+  }
+  current_prescribed_.resize(prescribed_index_.size());
+  const bool complete = verlet || have_previous_state_;
+  // Power the media receive from the stirrer: minus that of the contact loads on its balls.
+  auto stirrer_power = [&p](const PrescribedVelocity* first, const PrescribedVelocity* last) {
+    double power = 0.0;
+    for (const PrescribedVelocity* b = first; b < last; ++b) {
+      const std::uint32_t k = (b->index < p.size() && p.id[b->index] == b->id) ? b->index : p.index_of(b->id);
+      power -= p.force_N[k].dot(b->velocity_m_per_s) + p.torque_N_m[k].dot(b->angular_velocity_rad_per_s);
+    }
+    return power;
+  };
+  auto in_block = [](const std::vector<PrescribedVelocity>& balls, std::size_t first, std::size_t last) {
+    auto below = [](std::size_t k) { return [k](const PrescribedVelocity& b) { return b.index < k; }; };
+    const PrescribedVelocity *begin = balls.data(), *end = begin + balls.size();
+    return std::pair{std::partition_point(begin, end, below(first)), std::partition_point(begin, end, below(last))};
+  };
   particle_sums_.assign((p.size() + particles_per_block - 1) / particles_per_block, ParticleSums{});
   // Each body's half kick, once: the contacts' loop below reads them, with no division. The
   // sums in locals: in the block's ParticleSums every kick stored made the next body reload them
@@ -99,35 +124,40 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     }
     particle_sums_[b] = s;
   };
-  sim.for_each_particle_block_on_threads(particles_per_block, block_sums);
-  double translational = 0.0, rotational = 0.0, gravity_power = 0.0, contact_kick_power = 0.0;
+  // The block's prescribed balls: their velocities now, and the stirrer's power at the velocities
+  // the forces were evaluated with (Verlet: those now; Euler: those of the previous observation,
+  // by the index they had then; the last block takes any index past the store's end). Here, on
+  // the thread that summed their loads: read on one thread, with the driver's blade torques, they
+  // took about 2% of the two-thread driver's time (docs/performance.md, "Twentieth session").
+  auto block_stirrer_power = [&](std::size_t b) {
+    const std::size_t first = b * particles_per_block, last = std::min(p.size(), first + particles_per_block);
+    const auto from = std::lower_bound(prescribed_index_.begin(), prescribed_index_.end(), first) - prescribed_index_.begin();
+    const auto to = std::lower_bound(prescribed_index_.begin(), prescribed_index_.end(), last) - prescribed_index_.begin();
+    for (auto m = from; m < to; ++m) {
+      const std::uint32_t k = prescribed_index_[m];
+      current_prescribed_[m] = {p.id[k], k, p.velocity_m_per_s[k], p.angular_velocity_rad_per_s[k]};
+    }
+    double power = 0.0;
+    if (verlet) {
+      power = stirrer_power(current_prescribed_.data() + from, current_prescribed_.data() + to);
+    } else if (complete) {
+      const auto [kept_first, kept_last] = in_block(previous_prescribed_, first, last == p.size() ? ~std::size_t{0} : last);
+      power = stirrer_power(kept_first, kept_last);
+    }
+    particle_sums_[b].stirrer_W = power;
+  };
+  sim.for_each_particle_block_on_threads(particles_per_block, [&](std::size_t b) {
+    block_sums(b);
+    block_stirrer_power(b);
+  });
+  double translational = 0.0, rotational = 0.0, gravity_power = 0.0, contact_kick_power = 0.0, stirrer_power_W = 0.0;
   for (const ParticleSums& s : particle_sums_) {
     translational += s.translational_J;
     rotational += s.rotational_J;
     gravity_power += s.gravity_W;
     contact_kick_power += s.contact_kick_W;
+    stirrer_power_W += s.stirrer_W;
   }
-  // The prescribed balls are looked for again only when the store's layout changes (a reorder
-  // or an added ball): a scan of every ball's motion took a tenth of this function's samples.
-  if (prescribed_layout_ != p.layout_version()) {
-    prescribed_index_.clear();
-    for (std::uint32_t k = 0; k < p.size(); ++k)
-      if (p.motion[k] == Motion::prescribed) prescribed_index_.push_back(k);
-    prescribed_layout_ = p.layout_version();
-  }
-  current_prescribed_.clear();
-  for (std::uint32_t k : prescribed_index_)
-    current_prescribed_.push_back({p.id[k], k, p.velocity_m_per_s[k], p.angular_velocity_rad_per_s[k]});
-
-  // Power the media receive from the stirrer: minus that of the contact loads on its balls.
-  auto stirrer_power = [&p](const std::vector<PrescribedVelocity>& velocities) {
-    double power = 0.0;
-    for (const PrescribedVelocity& b : velocities) {
-      const std::uint32_t k = (b.index < p.size() && p.id[b.index] == b.id) ? b.index : p.index_of(b.id);
-      power -= p.force_N[k].dot(b.velocity_m_per_s) + p.torque_N_m[k].dot(b.angular_velocity_rad_per_s);
-    }
-    return power;
-  };
 
   // The half kicks' terms of the dissipation powers, contact by contact (observe_group). Those of
   // the contact power are the loads' power on each body at its half kick, (F - m g) . dv + T . dw,
@@ -170,17 +200,15 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   s.normal_damping_W = normal_damping_power;
   s.tangential_damping_W = tangential_damping_power;
   s.friction_W = friction_power;
-  const bool complete = verlet || have_previous_state_;
+  s.stirrer_W = stirrer_power_W;
   if (verlet) {
     s.translational_J = translational;
     s.rotational_J = rotational;
     s.gravity_W = gravity_power;
-    s.stirrer_W = stirrer_power(current_prescribed_);
   } else if (complete) {
     s.translational_J = previous_translational_J_;
     s.rotational_J = previous_rotational_J_;
     s.gravity_W = 0.5 * (previous_gravity_W_ + gravity_power);
-    s.stirrer_W = stirrer_power(previous_prescribed_);
   }
   previous_translational_J_ = translational;
   previous_rotational_J_ = rotational;

@@ -13,10 +13,9 @@ LayerVelocityProfile::LayerVelocityProfile(LayerVelocitySettings settings) : set
 }
 
 namespace {
-// The sample's sums run on the last force pass's threads, by blocks of this many particles fixed
-// by the store (the energy ledger's size), each block's sums apart and then added in block order:
-// the same on any number of threads.
-constexpr std::size_t particles_per_block = 1024;
+// The sample's sums run on the last force pass's threads, by blocks of particles fixed by the
+// store, each block's sums apart and then added in block order: the same on any number of threads.
+constexpr std::size_t particles_per_block = Simulation::observer_block_particles;
 }  // namespace
 
 void LayerVelocityProfile::sample(const Simulation& sim) {

@@ -50,10 +50,7 @@ void RotatingBody::apply_in_range(ParticleStore& particles, double t, std::size_
 
 double RotatingBody::torque_about_axis_N_m(const ParticleStore& particles) const {
   double torque = 0.0;
-  for (ParticleId id : ball_ids_) {
-    const std::uint32_t k = particles.index_of(id);
-    torque += ((particles.position_m[k] - axis_point_m_).cross(particles.force_N[k]) + particles.torque_N_m[k]).dot(axis_);
-  }
+  for (ParticleId id : ball_ids_) torque += ball_torque_about_axis_N_m(particles, particles.index_of(id));
   return torque;
 }
 

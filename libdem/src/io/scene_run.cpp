@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "dem/accounting/blade_torques.h"
 #include "dem/accounting/collision_log.h"
 #include "dem/accounting/contact_statistics.h"
 #include "dem/accounting/energy_ledger.h"
@@ -194,6 +195,7 @@ json run_scene(Scene& scene, const RunOptions& options) {
   }
 
   // Torque and power: per step, averaged over each time-series row and over the statistics window.
+  BladeTorques blade_torque_sums(scene.blades);
   std::vector<double> row_power(blades, 0.0), window_power(blades, 0.0), window_torque(blades, 0.0);
   double row_torque = 0.0;
   std::uint64_t row_steps = 0, window_steps = 0;
@@ -324,11 +326,13 @@ json run_scene(Scene& scene, const RunOptions& options) {
         collisions->observe(sim);
         collision_writer->write(collisions->take_finished());
       }
+      const std::vector<double>& blade_torques = blade_torque_sums.measure(sim);
       for (std::size_t b = 0; b < blades; ++b) {
         // Drive torque: what the motor supplies, minus the torque of the contact forces on the
-        // blade; and its power, drive_power_W() without a second sum over the blade's balls.
+        // blade (BladeTorques, on the step's threads); and its power, drive_power_W() without a
+        // second sum over the blade's balls.
         const RotatingBody& blade = *scene.blades[b];
-        const double torque = -blade.torque_about_axis_N_m(p);
+        const double torque = -blade_torques[b];
         const double power = blade.schedule().angular_speed_rad_per_s(sim.force_time_s()) * torque;
         row_torque += torque;
         row_power[b] += power;

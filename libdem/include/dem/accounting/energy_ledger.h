@@ -109,6 +109,7 @@ class EnergyLedger final : public ContactPassObserver {
   struct ParticleSums {
     double translational_J = 0.0, rotational_J = 0.0, gravity_W = 0.0;
     double contact_kick_W = 0.0;  ///< power of the contact loads at the half kicks
+    double stirrer_W = 0.0;       ///< of the block's prescribed balls
   };
   struct ContactSums {
     double contact_W = 0.0, normal_damping_W = 0.0, tangential_damping_W = 0.0, friction_W = 0.0;

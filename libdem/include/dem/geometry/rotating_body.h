@@ -2,6 +2,7 @@
 // A rigid body made of balls (a stirrer blade, a whole stirrer) turning about a fixed axis at a
 // prescribed speed. Its balls are moved by the motion, never integrated; the contact forces on
 // them give the torque the drive must supply.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,10 @@ class RotatingBody final : public PrescribedMotion {
 
   /// Torque about the axis of the forces and torques now acting on the body's balls (N m).
   double torque_about_axis_N_m(const ParticleStore& particles) const;
+  /// The same of one ball at dense index k (one of the body's).
+  double ball_torque_about_axis_N_m(const ParticleStore& particles, std::uint32_t k) const {
+    return ((particles.position_m[k] - axis_point_m_).cross(particles.force_N[k]) + particles.torque_N_m[k]).dot(axis_);
+  }
   /// Power the drive supplies to keep the speed, P = -omega T (W; > 0 when the media resist).
   double drive_power_W(const ParticleStore& particles, double time_s) const;
 

@@ -153,6 +153,9 @@ class Simulation {
   /// Calls part(b) for every block b of `block` particles (indices b * block up to (b + 1) *
   /// block), on the last force pass's threads, each block on the thread that moved the region
   /// holding its first particle. part may write only what belongs to its block.
+  /// observer_block_particles is the block of the library's observers (the energy ledger, the
+  /// layer velocities, the blades' torques): one split of the store for all of them.
+  static constexpr std::size_t observer_block_particles = 1024;
   template <class Part>
   void for_each_particle_block_on_threads(std::size_t block, Part&& part) const {
     const std::size_t n = particles_.size(), blocks = (n + block - 1) / block;
