@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "dem/core/buffer_room.h"
+
 namespace dem {
 
 BladeTorques::BladeTorques(std::vector<const RotatingBody*> blades)
@@ -31,6 +33,10 @@ const std::vector<double>& BladeTorques::measure(const Simulation& sim) {
   std::fill(torques_N_m_.begin(), torques_N_m_.end(), 0.0);
   for (std::size_t e = 0; e < block_torques_N_m_.size(); ++e) torques_N_m_[e % blades] += block_torques_N_m_[e];
   return torques_N_m_;
+}
+
+std::size_t BladeTorques::memory_bytes() const {
+  return heap_bytes(blades_) + heap_bytes(balls_) + heap_bytes(block_torques_N_m_) + heap_bytes(torques_N_m_);
 }
 
 }  // namespace dem

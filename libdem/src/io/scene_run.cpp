@@ -236,7 +236,7 @@ json run_scene(Scene& scene, const RunOptions& options) {
                 {"memory_bytes_per_ball",
                  {{"simulation", double(sim.memory_bytes()) / double(p.size())},
                   {"observers", double(ledger.memory_bytes() + timestep_error.memory_bytes() + statistics.memory_bytes() +
-                                       guards.memory_bytes()) /
+                                       guards.memory_bytes() + blade_torque_sums.memory_bytes()) /
                                     double(p.size())}}},
                 {"force_pass_on_threads_s", sim.thread_waits().force_pass_s},
                 {"barrier_wait_s", sim.thread_waits().barrier_wait_s},

@@ -5,6 +5,7 @@
 // by the threads that own them; read on one thread every step, here and in the energy ledger,
 // they cost the two-thread driver about 2% of its time (docs/performance.md, "Twentieth
 // session").
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -20,6 +21,8 @@ class BladeTorques {
   /// Each blade's RotatingBody::torque_about_axis_N_m now (N m), in the blades' order; the same
   /// sum in another order, so equal to it to within round-off.
   const std::vector<double>& measure(const Simulation& sim);
+  /// Heap bytes of its tables (8 B per blade ball, 8 B per blade and block of the store).
+  std::size_t memory_bytes() const;
 
  private:
   struct BladeBall {
