@@ -88,6 +88,47 @@ TEST_CASE("CellGrid finds exactly the brute-force pairs", "[neighbour]") {
     }
 }
 
+TEST_CASE("CellGrid's cell order runs slowest across a box's longest side, and the pairs follow it", "[neighbour]") {
+  // Balls in a box 10 times longer along one axis. Each cell's edge is at least the largest
+  // diameter plus the skin (4 mm + 1 mm here), so in layers across the long axis no particle
+  // of the order lies more than one edge behind the furthest one before it along that axis;
+  // along a short axis (the layers of the old z-major order, for z) the order sweeps back and
+  // forth over the whole box.
+  const double skin = 1e-3, edge = 4e-3 + skin, long_side = 0.1, short_side = 0.01;
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 box = Vec3::Constant(short_side);
+    box[axis] = long_side;
+    const ParticleStore p = random_packing(7u + unsigned(axis), 2000, box, 0);
+    CellGrid grid;
+    std::vector<std::uint32_t> order;
+    grid.cell_order(p, skin, order);
+    REQUIRE(order.size() == p.size());
+    std::vector<std::uint32_t> seen(order);
+    std::sort(seen.begin(), seen.end());
+    std::vector<std::uint32_t> every(p.size());
+    std::iota(every.begin(), every.end(), 0u);
+    CHECK(seen == every);  // a permutation
+    auto furthest_fallback = [&](int a) {
+      double furthest = -1.0, fallback = 0.0;
+      for (std::uint32_t k : order) {
+        furthest = std::max(furthest, p.position_m[k][a]);
+        fallback = std::max(fallback, furthest - p.position_m[k][a]);
+      }
+      return fallback;
+    };
+    INFO("long axis " << axis);
+    CHECK(furthest_fallback(axis) <= edge);
+    for (int a = 0; a < 3; ++a)
+      if (a != axis) CHECK(furthest_fallback(a) > 0.5 * short_side);
+    // The pairs found after the order was chosen are still exactly the brute-force ones.
+    std::vector<IndexPair> fast, reference;
+    grid.find_pairs(p, skin, fast);
+    find_pairs_brute_force(p, skin, reference);
+    CHECK(sorted(fast) == sorted(reference));
+    CHECK(fast.size() > p.size());
+  }
+}
+
 namespace {
 // A history whose every field identifies the pair and the orientation (first partner id `a`).
 ContactHistory tagged_history(ParticleId a, ParticleId b) {

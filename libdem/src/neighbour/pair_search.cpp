@@ -21,7 +21,30 @@ void find_pairs_brute_force(const ParticleStore& p, double skin_m, std::vector<I
       if (close_enough(p, i, j, skin_m)) out.push_back({i, j});
 }
 
-void CellGrid::bin(const ParticleStore& p, double skin_m) {
+// Along the slowest axis the cells form layers, and the force pass reads a particle's partners in
+// the next layer a whole layer further on in the store: the layer a particle lies in is its
+// window, and at the cut between two threads' regions, the part of the bed both threads read. A
+// particle's layer holds sum(c_s^2) / n particles on average over the layers s along an axis: the
+// axis where that is smallest runs slowest, the one where it is largest fastest (ties keep x, y,
+// z). A bed 7 times longer than wide (tests/bench/long_box_bed.json) then takes 0.93 of the time
+// of z-major layers on two threads, 0.98 on one; the reference mill, whose upright layers hold
+// 0.6 times as many balls as its horizontal ones, the same time (docs/performance.md,
+// "Twenty-first session").
+void CellGrid::choose_axis_order(const Eigen::Vector3i& dims, const std::vector<Eigen::Vector3i>& cell_coordinates) {
+  double crowding[3];
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> in_layer(static_cast<std::size_t>(dims[a]), 0.0);
+    for (const Eigen::Vector3i& c : cell_coordinates) in_layer[static_cast<std::size_t>(c[a])] += 1.0;
+    crowding[a] = 0.0;
+    for (double count : in_layer) crowding[a] += count * count;
+  }
+  axes_[0] = 0;
+  axes_[1] = 1;
+  axes_[2] = 2;
+  std::stable_sort(axes_, axes_ + 3, [&](int a, int b) { return crowding[a] > crowding[b]; });
+}
+
+void CellGrid::bin(const ParticleStore& p, double skin_m, bool choose_axes) {
   const auto n = static_cast<std::uint32_t>(p.size());
   Vec3 lo = p.position_m[0], hi = p.position_m[0];
   double r_max = 0.0;
@@ -42,19 +65,23 @@ void CellGrid::bin(const ParticleStore& p, double skin_m) {
     along = cells_along(edge);
   }
   const Eigen::Vector3i dims = along.cast<int>();
-  for (int a = 0; a < 3; ++a) dims_[a] = dims[a];
   const std::size_t cell_count = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
   const double inverse_edge = 1.0 / edge;
-  auto cell_of = [&](const Vec3& x) {
-    const Eigen::Vector3i c = ((x - lo) * inverse_edge).array().floor().cast<int>().min(dims.array() - 1);
-    return static_cast<std::uint32_t>((static_cast<std::size_t>(c.z()) * dims.y() + c.y()) * dims.x() + c.x());
+  std::vector<Eigen::Vector3i> cell_coordinates(n);
+  for (std::uint32_t k = 0; k < n; ++k)
+    cell_coordinates[k] = ((p.position_m[k] - lo) * inverse_edge).array().floor().cast<int>().min(dims.array() - 1);
+  if (choose_axes) choose_axis_order(dims, cell_coordinates);
+  for (int k = 0; k < 3; ++k) dims_[k] = dims[axes_[k]];
+  auto cell_index = [&](const Eigen::Vector3i& c) {
+    return static_cast<std::uint32_t>((static_cast<std::size_t>(c[axes_[2]]) * dims_[1] + c[axes_[1]]) * dims_[0] +
+                                      c[axes_[0]]);
   };
 
   // Counting sort into cells; sorted_ lists the particles cell by cell, ascending index within a cell.
   std::vector<std::uint32_t> cell_of_particle(n);
   cell_start_.assign(cell_count + 2, 0);
   for (std::uint32_t k = 0; k < n; ++k) {
-    cell_of_particle[k] = cell_of(p.position_m[k]);
+    cell_of_particle[k] = cell_index(cell_coordinates[k]);
     ++cell_start_[cell_of_particle[k] + 2];
   }
   for (std::size_t c = 2; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
@@ -66,7 +93,7 @@ void CellGrid::bin(const ParticleStore& p, double skin_m) {
 void CellGrid::find_pairs(const ParticleStore& p, double skin_m, std::vector<IndexPair>& out, int threads) {
   out.clear();
   if (p.size() < 2) return;
-  bin(p, skin_m);
+  bin(p, skin_m, false);
   const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   if (threads <= 1) {
     find_pairs_in_cells(p, skin_m, 0, cells, out);
@@ -133,7 +160,7 @@ void CellGrid::find_pairs_in_cells(const ParticleStore& p, double skin_m, std::s
 void CellGrid::cell_order(const ParticleStore& p, double skin_m, std::vector<std::uint32_t>& out) {
   out.resize(p.size());
   if (p.empty()) return;
-  bin(p, skin_m);
+  bin(p, skin_m, true);
   out = sorted_;
 }
 

@@ -23,20 +23,26 @@ class CellGrid {
   /// The pairs come out in cell order whatever the number of threads (each thread searches a
   /// contiguous range of cells; the ranges are joined in order).
   void find_pairs(const ParticleStore& particles, double skin_m, std::vector<IndexPair>& out, int threads = 1);
-  /// The particles in cell order (cells z-major, then y, then x): a permutation for
-  /// ParticleStore::reorder that puts spatial neighbours next to each other in memory.
+  /// The particles in cell order: a permutation for ParticleStore::reorder that puts spatial
+  /// neighbours next to each other in memory. It also chooses the order of the cells' axes
+  /// (slowest: the one across which the particles' layers are thinnest, pair_search.cpp), which
+  /// find_pairs keeps until the next cell_order, so that the pairs come in the store's order
+  /// (before the first: z slowest, then y, then x).
   void cell_order(const ParticleStore& particles, double skin_m, std::vector<std::uint32_t>& out);
   std::size_t memory_bytes() const;
 
  private:
-  /// Sorts the particles into cells of edge >= largest diameter + skin.
-  void bin(const ParticleStore& particles, double skin_m);
+  /// Sorts the particles into cells of edge >= largest diameter + skin, in the order of axes_,
+  /// which it chooses first when choose_axes.
+  void bin(const ParticleStore& particles, double skin_m, bool choose_axes);
+  void choose_axis_order(const Eigen::Vector3i& dims, const std::vector<Eigen::Vector3i>& cell_coordinates);
 
-  /// Appends the pairs of cells [first, last) (z-major index) to out.
+  /// Appends the pairs of cells [first, last) (cell index in the order of axes_) to out.
   void find_pairs_in_cells(const ParticleStore& particles, double skin_m, std::size_t first, std::size_t last,
                            std::vector<IndexPair>& out) const;
 
-  int dims_[3] = {0, 0, 0};
+  int axes_[3] = {0, 1, 2};  ///< the cells' axes, fastest to slowest
+  int dims_[3] = {0, 0, 0};   ///< cells along axes_[0], axes_[1], axes_[2]
   std::vector<std::uint32_t> cell_start_, sorted_;
   std::vector<std::vector<IndexPair>> found_by_thread_;  ///< threads 1.. (thread 0 writes the output); emptied
 };
