@@ -128,32 +128,62 @@ void CellGrid::find_pairs_in_cells(const ParticleStore& p, double skin_m, std::s
                                    std::vector<IndexPair>& out) const {
   const int nx = dims_[0], ny = dims_[1], nz = dims_[2];
   // Half stencil: each cell against itself and the 13 neighbours that come after it, so every
-  // pair of cells is visited once.
-  struct Offset {
-    int dx, dy, dz;
-  };
-  std::vector<Offset> forward;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)))) forward.push_back({dx, dy, dz});
-  auto check = [&](std::uint32_t a, std::uint32_t b) {
-    if (close_enough(p, a, b, skin_m)) out.push_back(a < b ? IndexPair{a, b} : IndexPair{b, a});
-  };
+  // pair of cells is visited once. Cells next to each other along the fastest axis are next to
+  // each other in sorted_, so the 13 are 5 runs of particles: the cell itself with the next one,
+  // the 3 cells of the next row, and 3 rows of 3 in the next layer.
+  // The arrays as local pointers (the stores into `out` may alias anything), and each test
+  // without a branch on its outcome (in the reference mill 17% of the pairs tested are candidates,
+  // unpredictably): every pair tested is written, and the end moves on past the candidates.
+  const Vec3* position = p.position_m.data();
+  const double* radius = p.radius_m.data();
+  const Motion* motion = p.motion.data();
+  const std::uint32_t* sorted = sorted_.data();
+  const std::uint32_t* start = cell_start_.data();
+  std::size_t found = out.size();
   for (std::size_t cell = first; cell < last; ++cell) {
-    const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
+    const std::uint32_t begin = start[cell], end = start[cell + 1];
     if (begin == end) continue;
     const int x = static_cast<int>(cell % nx), y = static_cast<int>(cell / nx % ny), z = static_cast<int>(cell / nx / ny);
-    for (std::uint32_t s = begin; s < end; ++s)
-      for (std::uint32_t t = s + 1; t < end; ++t) check(sorted_[s], sorted_[t]);
-    for (const Offset& o : forward) {
-      const int xx = x + o.dx, yy = y + o.dy, zz = z + o.dz;
-      if (xx < 0 || xx >= nx || yy < 0 || yy >= ny || zz >= nz) continue;
-      const std::size_t other = (static_cast<std::size_t>(zz) * ny + yy) * nx + xx;
-      const std::uint32_t other_begin = cell_start_[other], other_end = cell_start_[other + 1];
-      for (std::uint32_t s = begin; s < end; ++s)
-        for (std::uint32_t t = other_begin; t < other_end; ++t) check(sorted_[s], sorted_[t]);
+    // Runs [first, last) of sorted_: the next row's and the next layer's, each 3 cells along x.
+    std::uint32_t run_first[4], run_last[4];
+    int runs = 0;
+    const int x_low = std::max(x - 1, 0), x_high = std::min(x + 1, nx - 1);
+    auto add_row = [&](int yy, int zz) {
+      if (yy < 0 || yy >= ny || zz >= nz) return;
+      const std::size_t row = (static_cast<std::size_t>(zz) * ny + yy) * nx;
+      run_first[runs] = start[row + x_low];
+      run_last[runs] = start[row + x_high + 1];
+      runs += run_first[runs] < run_last[runs];
+    };
+    add_row(y + 1, z);
+    for (int dy = -1; dy <= 1; ++dy) add_row(y + dy, z + 1);
+    // This cell's later particles and the next cell's along x, one run.
+    const std::uint32_t own_last = x + 1 < nx ? start[cell + 2] : end;
+    std::size_t tested = own_last - begin;
+    for (int r = 0; r < runs; ++r) tested += run_last[r] - run_first[r];
+    out.resize(found + std::size_t{end - begin} * tested);
+    IndexPair* written = out.data();
+    // The test of close_enough, term for term.
+    auto test_run = [&](std::uint32_t a, double radius_a, const Vec3& x_a, bool prescribed_a, std::uint32_t from,
+                        std::uint32_t to) {
+      for (std::uint32_t t = from; t < to; ++t) {
+        const std::uint32_t b = sorted[t];
+        const double reach = radius_a + radius[b] + skin_m;
+        const bool candidate = (x_a - position[b]).squaredNorm() < reach * reach &&
+                               !(prescribed_a && motion[b] == Motion::prescribed);
+        written[found] = {std::min(a, b), std::max(a, b)};
+        found += candidate;
+      }
+    };
+    for (std::uint32_t s = begin; s < end; ++s) {
+      const std::uint32_t a = sorted[s];
+      const double radius_a = radius[a];
+      const Vec3 x_a = position[a];
+      const bool prescribed_a = motion[a] == Motion::prescribed;
+      test_run(a, radius_a, x_a, prescribed_a, s + 1, own_last);
+      for (int r = 0; r < runs; ++r) test_run(a, radius_a, x_a, prescribed_a, run_first[r], run_last[r]);
     }
+    out.resize(found);
   }
 }
 
