@@ -143,8 +143,10 @@ void CellGrid::find_pairs_in_cells(const ParticleStore& p, double skin_m, std::s
   for (std::size_t cell = first; cell < last; ++cell) {
     const std::uint32_t begin = start[cell], end = start[cell + 1];
     if (begin == end) continue;
+    // The cell's coordinates along axes_[0] (fastest), axes_[1] and axes_[2].
     const int x = static_cast<int>(cell % nx), y = static_cast<int>(cell / nx % ny), z = static_cast<int>(cell / nx / ny);
-    // Runs [first, last) of sorted_: the next row's and the next layer's, each 3 cells along x.
+    // Runs [first, last) of sorted_: the next row's and the next layer's, each 3 cells along the
+    // fastest axis.
     std::uint32_t run_first[4], run_last[4];
     int runs = 0;
     const int x_low = std::max(x - 1, 0), x_high = std::min(x + 1, nx - 1);
@@ -157,7 +159,7 @@ void CellGrid::find_pairs_in_cells(const ParticleStore& p, double skin_m, std::s
     };
     add_row(y + 1, z);
     for (int dy = -1; dy <= 1; ++dy) add_row(y + dy, z + 1);
-    // This cell's later particles and the next cell's along x, one run.
+    // This cell's later particles and the next cell's along the fastest axis, one run.
     const std::uint32_t own_last = x + 1 < nx ? start[cell + 2] : end;
     std::size_t tested = own_last - begin;
     for (int r = 0; r < runs; ++r) tested += run_last[r] - run_first[r];
