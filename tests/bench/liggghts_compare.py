@@ -47,7 +47,8 @@ number) of every code and core count in an order that rotates from round to roun
 medians of the whole-run rate, of its ratio to LIGGGHTS and of its second half (0.1-0.2 s, the
 dense phase; bare steps only). With --driver the rounds also run LIGGGHTS with its time series and
 `dem run`'s loop with every output (the scene's own outputs, VTK snapshots included), as the
-README runs it. --reps 0 leaves out the runs from the dense state (the whole runs' rounds alone).
+README runs it, and without the ledger and the estimate. --reps 0 leaves out the runs from the
+dense state (the whole runs' rounds alone).
 
 Needs: liggghts and mpirun (apt-get install liggghts openmpi-bin), the build's
 tests/bench/mill/dem_mill_bench, python3 (stdlib only).
@@ -192,12 +193,12 @@ def in_run_speedups(build, scenes, steps, skin, state, runs):
 
 
 def whole_runs(build, work, cases, scenes, skin, rounds, driver_extra):
-    """The whole case from the lattice (100,000 steps, 0.2 s), `rounds` rounds of every case but the
-    light driver, the order rotating from round to round; medians of the whole runs and of their
-    second halves (0.1-0.2 s: LIGGGHTS' CPU column of its thermo lines at steps 50,000 and 100,000,
-    libdem's --split-at; none for the runs with outputs)."""
+    """The whole case from the lattice (100,000 steps, 0.2 s), `rounds` rounds of every case, the
+    order rotating from round to round; medians of the whole runs and of their second halves
+    (0.1-0.2 s: LIGGGHTS' CPU column of its thermo lines at steps 50,000 and 100,000, libdem's
+    --split-at; none for the runs with outputs)."""
     steps = 100000
-    whole = [c for c in cases if not c[1].endswith("driver_light")]
+    whole = cases
     samples = {(c[1], c[2]): [] for c in whole}
     print(f"\nwhole case from the lattice, {steps:,} steps (0.2 s), {rounds} round(s)", flush=True)
     for rnd in range(rounds):
@@ -210,7 +211,7 @@ def whole_runs(build, work, cases, scenes, skin, rounds, driver_extra):
                 if variant != "stats" and len(cpu) == 2:
                     second = cpu[1] - cpu[0]
             else:
-                extra = driver_extra if variant == "driver" else ["--split-at", str(steps // 2)] + (
+                extra = driver_extra[variant] if variant in driver_extra else ["--split-at", str(steps // 2)] + (
                     ["--balance-by-time"] if variant == "balance" else [])
                 t, res = time_libdem(build, scenes[law], cores, steps, skin, extra=extra)
                 second = res.get("second_wall_s")
@@ -370,8 +371,7 @@ def main():
 
     full = []
     if args.full > 0:
-        full = whole_runs(build, work, cases, {"mindlin": mindlin, "study": study}, args.skin, args.full,
-                          driver_extra["driver"])
+        full = whole_runs(build, work, cases, {"mindlin": mindlin, "study": study}, args.skin, args.full, driver_extra)
 
     report = {"machine": machine(), "steps": args.steps, "skin_m": args.skin, "reps": args.reps, "state": str(state), "table": rows,
               "full_runs": full, "paired_one_core": paired, "in_run_speedup": in_run, "libdem_run": {f"{k[0]}_{k[1]}": v for k, v in details.items()}}
