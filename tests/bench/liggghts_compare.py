@@ -198,11 +198,10 @@ def whole_runs(build, work, cases, scenes, skin, rounds, driver_extra):
     (0.1-0.2 s: LIGGGHTS' CPU column of its thermo lines at steps 50,000 and 100,000, libdem's
     --split-at; none for the runs with outputs)."""
     steps = 100000
-    whole = cases
-    samples = {(c[1], c[2]): [] for c in whole}
+    samples = {(c[1], c[2]): [] for c in cases}
     print(f"\nwhole case from the lattice, {steps:,} steps (0.2 s), {rounds} round(s)", flush=True)
     for rnd in range(rounds):
-        for name, code, cores in whole[rnd % len(whole):] + whole[: rnd % len(whole)]:
+        for name, code, cores in cases[rnd % len(cases):] + cases[: rnd % len(cases)]:
             law, _, variant = code.partition("+")
             second = None
             if law == "liggghts":
@@ -223,7 +222,7 @@ def whole_runs(build, work, cases, scenes, skin, rounds, driver_extra):
     print("| code | cores | whole run, s | ms/step | speed vs LIGGGHTS, same cores | speed-up 1 -> 2 | 0.1-0.2 s, ms/step |")
     print("|---|---|---|---|---|---|---|")
     rows = []
-    for name, code, cores in whole:
+    for name, code, cores in cases:
         reference = "liggghts+stats" if "driver" in code or "stats" in code else "liggghts"
         halves = [r["second_half_s"] for r in samples[(code, cores)] if r["second_half_s"] is not None]
         second = statistics.median(halves) if halves else None
