@@ -94,7 +94,7 @@ void ContactStatistics::sample(const Simulation& sim) {
   // Each group on the thread that evaluated it: its force sums apart, added in group order below,
   // so the same on any number of threads; the histograms' counts, integers, into the thread's
   // own tallies. (On one thread, this loop over every contact took 2% of the two-thread driver's
-  // time while the other thread waited; docs/performance.md, "Twentieth session".)
+  // time while the other thread waited; docs/performance-history.md, "Twentieth session".)
   group_sums_.assign(groups_.size(), GroupSums{});
   if (slot_tallies_.size() != std::size_t(sim.contact_group_slots()))
     slot_tallies_.assign(sim.contact_group_slots(), {normal_force_.empty_tally(), tangential_force_.empty_tally(),

@@ -128,7 +128,7 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   // the forces were evaluated with (Verlet: those now; Euler: those of the previous observation,
   // by the index they had then; the last block takes any index past the store's end). Here, on
   // the thread that summed their loads: read on one thread, with the driver's blade torques, they
-  // took about 2% of the two-thread driver's time (docs/performance.md, "Twentieth session").
+  // took about 2% of the two-thread driver's time (docs/performance-history.md, "Twentieth session").
   auto block_stirrer_power = [&](std::size_t b) {
     const std::size_t first = b * particles_per_block, last = std::min(p.size(), first + particles_per_block);
     const auto from = std::lower_bound(prescribed_index_.begin(), prescribed_index_.end(), first) - prescribed_index_.begin();

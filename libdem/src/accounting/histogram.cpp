@@ -23,7 +23,7 @@ void check_range(double lower, double upper, std::size_t bins, bool positive) {
 }
 // log2(x) of a positive, normal x to within 0.008: the exponent's bits, and for the mantissa a
 // parabola that meets log2 at both ends. Only a first guess of a bin (Histogram::bin_inside):
-// std::log took about a quarter of the contact statistics' sample (docs/performance.md,
+// std::log took about a quarter of the contact statistics' sample (docs/performance-history.md,
 // "Seventeenth session").
 double rough_log2(double x) {
   const auto bits = std::bit_cast<std::uint64_t>(x);
@@ -104,7 +104,7 @@ std::size_t Histogram::bin_inside(double x) const {
 std::size_t Histogram::count(double x, HistogramTally& tally) const {
   // Binary search over the 71 edges of the contact statistics' histograms took 3% of the
   // driver's samples in a run without the energy ledger, and an optional bin returned through
-  // memory stalled on every value outside the edges (docs/performance.md, "Fourteenth session").
+  // memory stalled on every value outside the edges (docs/performance-history.md, "Fourteenth session").
   if (!(x >= edges_.front())) {
     ++tally.underflow;
     return bins();

@@ -134,7 +134,7 @@ class CollisionWriter {
 std::optional<std::string> thread_wait_warning(const Simulation::ThreadWaits& waits, bool balance_threads_by_time) {
   // On this project's machine the split by estimate lost 12-31% of the passes so when its cores
   // ran at different speeds, and 39-44% while the reference charge fell from its lattice; the
-  // split by speed 4-7% (performance.md, "Twelfth session").
+  // split by speed 4-7% (performance-history.md, "Twelfth session").
   if (balance_threads_by_time || waits.barrier_wait_s.empty() || !(waits.force_pass_s > 0.0)) return {};
   const auto longest = std::max_element(waits.barrier_wait_s.begin(), waits.barrier_wait_s.end());
   const double share = *longest / waits.force_pass_s;

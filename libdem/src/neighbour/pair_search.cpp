@@ -28,7 +28,7 @@ void find_pairs_brute_force(const ParticleStore& p, double skin_m, std::vector<I
 // axis where that is smallest runs slowest, the one where it is largest fastest (ties keep x, y,
 // z). A bed 7 times longer than wide (tests/bench/long_box_bed.json) then takes 0.93 of the time
 // of z-major layers on two threads, 0.98 on one; the reference mill, whose upright layers hold
-// 0.6 times as many balls as its horizontal ones, the same time (docs/performance.md,
+// 0.6 times as many balls as its horizontal ones, the same time (docs/performance-history.md,
 // "Twenty-first session").
 void CellGrid::choose_axis_order(const Eigen::Vector3i& dims, const std::vector<Eigen::Vector3i>& cell_coordinates) {
   double crowding[3];

@@ -223,7 +223,7 @@ void Simulation::apply_motions() {
   // move: a blade ball shares its cache lines with the media balls next to it in the store, and
   // one core writing them all made those lines pass between the cores every step (two threads,
   // the bare step from the reference state: 0.979 of the time, the first 0.02 s 0.974;
-  // docs/performance.md, "Eighteenth session").
+  // docs/performance-history.md, "Eighteenth session").
   const int threads = threads_for_step(), shares = force_shares();
   bool moved = false;
   if (threads > 1 && regions_cover_store()) {
@@ -407,7 +407,7 @@ void Simulation::plan_work() {
   // of the two threads comes first (the pass takes them from the two ends): the cut then moves
   // within the step to where the threads' actual speeds put it. The forces are exact sums, so
   // who adds an item's loads changes nothing. (A tenth: two threads 0.966 of the time without,
-  // one thread 1.026; a twentieth: 0.956 and 1.018, docs/performance.md.)
+  // one thread 1.026; a twentieth: 0.956 and 1.018; docs/performance-history.md, "Thirteenth session".)
   contested_.assign(shares + 1, {0, 0});
   if (contested_claims_.size() < contested_.size())
     contested_claims_ = std::vector<std::atomic<std::uint64_t>>(contested_.size());
@@ -437,7 +437,7 @@ void Simulation::refresh_wall_items() {
   // An item may reach up to a block into the next share's region, whose particles then take its
   // loads in the share's buffer (fit_share_buffers). (Cut at each region's start, as they were
   // before, they followed the split. Cut anew at every step, these cost the two-thread step 1-2%;
-  // kept from rebuild to rebuild, nothing measurable, docs/performance.md, "Nineteenth session".)
+  // kept from rebuild to rebuild, nothing measurable, docs/performance-history.md, "Nineteenth session".)
   if (wall_items_rebuild_ == neighbours_->rebuild_count()) return;
   const auto& lists = neighbours_->wall_candidates();
   wall_items_.clear();

@@ -3,7 +3,7 @@
 // threads: each ball on the thread that summed its forces, by blocks of particles fixed by the
 // store, added in block order (the same on any number of threads). The blades' balls are written
 // by the threads that own them; read on one thread every step, here and in the energy ledger,
-// they cost the two-thread driver about 2% of its time (docs/performance.md, "Twentieth
+// they cost the two-thread driver about 2% of its time (docs/performance-history.md, "Twentieth
 // session").
 #include <cstddef>
 #include <cstdint>

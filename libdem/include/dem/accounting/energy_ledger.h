@@ -118,7 +118,7 @@ class EnergyLedger final : public ContactPassObserver {
   /// are linear in them; energy_ledger.cpp). In single precision: 52 B per contact travel
   /// through memory, against 96 in double, and over 1,000 steps of the reference mill the
   /// ledger's terms moved by at most 3.7e-11 of themselves (the kick terms are a correction;
-  /// docs/performance.md, "Fifteenth and sixteenth sessions").
+  /// docs/performance-history.md, "Fifteenth and sixteenth sessions").
   struct KickTerm {
     std::uint32_t i, j;  ///< j = the store's size (a body with no kick) for a wall contact
     float lever_i_m, lever_j_m;

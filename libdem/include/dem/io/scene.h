@@ -19,7 +19,7 @@ struct OutputSettings {
   /// The energy ledger (summary.json's energy, the time series' energy columns, the run guard's
   /// energy check) and the run's time-step error estimate: each reads every contact of every
   /// step in the force pass, and costs the driver about 0.32 and 0.04 of the bare step's time
-  /// (docs/performance.md, "Fifteenth and sixteenth sessions"). Only collisions keep the
+  /// (docs/performance-history.md, "Fifteenth and sixteenth sessions"). Only collisions keep the
   /// contact records.
   bool energy_balance = true;
   bool timestep_error = true;

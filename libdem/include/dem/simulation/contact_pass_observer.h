@@ -3,7 +3,7 @@
 // each group of contacts (one work item and one interaction) right after its law has run, on the
 // thread that evaluated it, while the group is still in that core's cache. Such an observer needs
 // no contact records (SimulationSettings::keep_contact_records), which cost the pass about a
-// tenth of its time and the reader a second trip through memory (docs/performance.md,
+// tenth of its time and the reader a second trip through memory (docs/performance-history.md,
 // "Fifteenth and sixteenth sessions"). One virtual call per group, none per contact.
 #include <cstddef>
 #include <cstdint>

@@ -181,7 +181,7 @@ class Simulation {
   /// part(group, slot), also what belongs to its slot: 0 .. contact_group_slots() - 1, one run of
   /// groups each, never two at once (for integer tallies, added in any order). (The driver with
   /// every output on two threads took 1.09 times as long with the groups split evenly by count,
-  /// 1.3 times with them handed out in turn; docs/performance.md, "Fourteenth session".)
+  /// 1.3 times with them handed out in turn; docs/performance-history.md, "Fourteenth session".)
   template <class Part>
   void for_each_contact_group_on_threads(Part&& part) const {
     const std::size_t interactions = interactions_.size();
