@@ -20,18 +20,18 @@ std::optional<Integrator> integrator_from_string(std::string_view name) {
 int order_of_accuracy(Integrator integrator) { return integrator == Integrator::velocity_verlet ? 2 : 1; }
 
 void kick(ParticleStore& p, double dt_s) {
-  const std::size_t n = p.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    if (p.motion[k] != Motion::integrated) continue;
-    kick_translation(p, k, dt_s);
-    kick_rotation(p, k, dt_s);
+  const IntegratedArrays a(p);
+  for (std::size_t k = 0, n = p.size(); k < n; ++k) {
+    if (a.motion[k] != Motion::integrated) continue;
+    a.kick_translation(k, dt_s);
+    a.kick_rotation(k, dt_s);
   }
 }
 
 void drift(ParticleStore& p, double dt_s) {
-  const std::size_t n = p.size();
-  for (std::size_t k = 0; k < n; ++k)
-    if (p.motion[k] == Motion::integrated) drift(p, k, dt_s);
+  const IntegratedArrays a(p);
+  for (std::size_t k = 0, n = p.size(); k < n; ++k)
+    if (a.motion[k] == Motion::integrated) a.drift(k, dt_s);
 }
 
 }  // namespace dem

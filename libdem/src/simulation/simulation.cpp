@@ -15,6 +15,7 @@
 
 #include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
+#include "dem/core/independent_iterations.h"
 #include "dem/simulation/contact_pass_observer.h"
 
 namespace dem {
@@ -272,12 +273,13 @@ void Simulation::kick_drift_half() {
   const bool check = neighbours_->matches_layout(p), spin = has_torque_;
   const NeighbourList& list = *neighbours_;
   // Returns whether particle k has moved too far for the list.
+  const IntegratedArrays a(p);
   auto move = [&](std::size_t k) {
-    if (p.motion[k] != Motion::integrated) return false;
-    kick_translation(p, k, half);
-    if (spin) kick_rotation(p, k, half);
-    drift(p, k, dt);
-    return check && list.moved_too_far(static_cast<std::uint32_t>(k), p.position_m[k]);
+    if (a.motion[k] != Motion::integrated) return false;
+    a.kick_translation(k, half);
+    if (spin) a.kick_rotation(k, half);
+    a.drift(k, dt);
+    return check && list.moved_too_far(static_cast<std::uint32_t>(k), a.position_m[k]);
   };
   bool moved = !check;
   const int threads = threads_for_step(), shares = force_shares();
@@ -829,39 +831,112 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
     }
   }
   for (std::size_t m = 0; m < count; ++m) list.prefetch_pair_history_kept<Spring, Normal>(touch[m]);
+  // Then each touching pair's interaction, and the pairs into their groups, one interaction after
+  // the other (in candidate order within each): the history a contact starts from (zero for one
+  // that begins) and its particles. Last, each group's kinematics in one loop over its new
+  // contacts, which the compiler vectorises (built contact by contact here, with a square root and
+  // up to four divisions each, the one-thread step from the reference state took 1.02 times as
+  // long; docs/performance-history.md, "Twenty-fourth session").
+  std::vector<int>& interaction = state.touching_interactions;
+  interaction.resize(count);
+  std::vector<std::size_t>& per_interaction = state.contacts_per_interaction;
+  per_interaction.assign(interactions_.size(), 0);
   for (std::size_t m = 0; m < count; ++m) {
-    const std::uint32_t u = touch[m];
-    const PairCandidate c = pairs[u];
+    const PairCandidate c = pairs[touch[m]];
     const int g = interactions_.index(p.material[c.i], p.material[c.j]);
-    if (g < 0) {
-      share.missing_pair = std::min<std::size_t>(share.missing_pair, u);
-      continue;
-    }
-    const bool continues = touching[u] != 0;
-    touching[u] = 1;
-    const Vec3 d = p.position_m[c.i] - p.position_m[c.j];
-    const double reach = p.radius_m[c.i] + p.radius_m[c.j];
-    const double dist = d.norm();
-    ContactKinematics k;
-    k.normal = d * (1.0 / dist);
-    k.overlap_m = reach - dist;
-    const double lever_i = p.radius_m[c.i] - 0.5 * k.overlap_m;
-    const double lever_j = p.radius_m[c.j] - 0.5 * k.overlap_m;
-    // Velocity of i relative to j at the contact point x_i - lever_i n = x_j + lever_j n.
-    const Vec3 v_rel = p.velocity_m_per_s[c.i] - p.velocity_m_per_s[c.j] -
-                       (lever_i * p.angular_velocity_rad_per_s[c.i] + lever_j * p.angular_velocity_rad_per_s[c.j])
-                           .cross(k.normal);
-    const double v_n = v_rel.dot(k.normal);
-    k.overlap_rate_m_per_s = -v_n;
-    k.tangential_velocity_m_per_s = v_rel - v_n * k.normal;
-    k.relative_angular_velocity_rad_per_s = p.angular_velocity_rad_per_s[c.i] - p.angular_velocity_rad_per_s[c.j];
-    k.effective_radius_m = p.radius_m[c.i] * p.radius_m[c.j] / reach;
-    k.effective_mass_kg = p.effective_mass_kg(c.i, c.j);
-    Group& group = item_groups(item, state)[g];
-    group.batch.append(k, continues ? list.pair_history_kept<Spring, Normal>(u) : ContactHistory{});
-    group.history_slot.push_back(u);
-    group.refs.push_back({c.i, c.j, ContactRef::no_wall, lever_i, lever_j});
+    interaction[m] = g;
+    if (g < 0) share.missing_pair = std::min<std::size_t>(share.missing_pair, touch[m]);
+    else ++per_interaction[g];
   }
+  Group* groups = item_groups(item, state);
+  std::vector<std::uint32_t>& integrated = state.contact_integrated_ends;
+  for (int g = 0; g < static_cast<int>(interactions_.size()); ++g) {
+    if (per_interaction[g] == 0) continue;
+    Group& group = groups[g];
+    const std::size_t first = group.batch.size(), end = first + per_interaction[g];
+    group.batch.resize(end);
+    group.history_slot.resize(end);
+    group.refs.resize(end);
+    integrated.resize(end - first);
+    const ContactColumns columns = group.batch.columns();
+    std::uint32_t* slot = group.history_slot.data();
+    ContactRef* refs = group.refs.data();
+    std::uint32_t* ends = integrated.data();
+    for (std::size_t m = 0, k = first; k < end; ++m) {
+      if (interaction[m] != g) continue;
+      const std::uint32_t u = touch[m];
+      const bool continues = touching[u] != 0;
+      touching[u] = 1;
+      const PairCandidate c = pairs[u];
+      columns.set_history(k, continues ? list.pair_history_kept<Spring, Normal>(u) : ContactHistory{});
+      slot[k] = u;
+      refs[k] = {c.i, c.j, ContactRef::no_wall, 0.0, 0.0};
+      ends[k - first] = std::uint32_t{p.motion[c.i] == Motion::integrated} | std::uint32_t{p.motion[c.j] == Motion::integrated} << 1;
+      ++k;
+    }
+    fill_pair_kinematics(group, first, integrated.data());
+  }
+}
+
+// The operations and their order are those of the contact-by-contact build it replaced (and
+// dem_core is built with -ffp-contract=off), so the kinematics are the same, bit for bit.
+void Simulation::fill_pair_kinematics(Group& group, std::size_t first, const std::uint32_t* integrated_ends) const {
+  using F = ContactField;
+  const ParticleStore& p = particles_;
+  const ContactColumns b = group.batch.columns();
+  ContactRef* refs = group.refs.data();
+  const double *x = p.position_m.data()->data(), *v = p.velocity_m_per_s.data()->data(),
+               *w = p.angular_velocity_rad_per_s.data()->data();
+  const double *radius = p.radius_m.data(), *mass = p.mass_kg.data();
+  double *nx = b[F::normal_x], *ny = b[F::normal_y], *nz = b[F::normal_z], *overlap = b[F::overlap_m],
+         *rate = b[F::overlap_rate_m_per_s], *tx = b[F::tangential_velocity_x], *ty = b[F::tangential_velocity_y],
+         *tz = b[F::tangential_velocity_z], *effective_radius = b[F::effective_radius_m],
+         *effective_mass = b[F::effective_mass_kg];
+  const std::size_t end = group.batch.size();
+  DEM_INDEPENDENT_ITERATIONS
+  for (std::size_t k = first; k < end; ++k) {
+    const std::size_t i = refs[k].i, j = refs[k].j;
+    const double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1], dz = x[3 * i + 2] - x[3 * j + 2];
+    const double reach = radius[i] + radius[j];
+    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double inverse_dist = 1.0 / dist;
+    const double n_x = dx * inverse_dist, n_y = dy * inverse_dist, n_z = dz * inverse_dist;
+    const double depth = reach - dist;
+    const double lever_i = radius[i] - 0.5 * depth, lever_j = radius[j] - 0.5 * depth;
+    // Velocity of i relative to j at the contact point x_i - lever_i n = x_j + lever_j n:
+    // v_i - v_j - (lever_i w_i + lever_j w_j) x n.
+    const double a_x = lever_i * w[3 * i] + lever_j * w[3 * j], a_y = lever_i * w[3 * i + 1] + lever_j * w[3 * j + 1],
+                 a_z = lever_i * w[3 * i + 2] + lever_j * w[3 * j + 2];
+    const double rel_x = v[3 * i] - v[3 * j] - (a_y * n_z - a_z * n_y);
+    const double rel_y = v[3 * i + 1] - v[3 * j + 1] - (a_z * n_x - a_x * n_z);
+    const double rel_z = v[3 * i + 2] - v[3 * j + 2] - (a_x * n_y - a_y * n_x);
+    const double v_n = rel_x * n_x + rel_y * n_y + rel_z * n_z;
+    nx[k] = n_x;
+    ny[k] = n_y;
+    nz[k] = n_z;
+    overlap[k] = depth;
+    rate[k] = -v_n;
+    tx[k] = rel_x - v_n * n_x;
+    ty[k] = rel_y - v_n * n_y;
+    tz[k] = rel_z - v_n * n_z;
+    effective_radius[k] = radius[i] * radius[j] / reach;
+    // ParticleStore::effective_mass_kg, with selects on the ends' flags as doubles (GCC does not
+    // vectorise the loop with bool selects, nor with the store's one-byte motions gathered).
+    const double free_i = double(integrated_ends[k - first] & 1u), free_j = double(integrated_ends[k - first] >> 1);
+    const double inverse_i = free_i != 0.0 ? 1.0 / mass[i] : 0.0, inverse_j = free_j != 0.0 ? 1.0 / mass[j] : 0.0;
+    effective_mass[k] = free_i + free_j == 2.0 ? mass[i] * mass[j] / (mass[i] + mass[j]) : 1.0 / (inverse_i + inverse_j);
+    refs[k].lever_i_m = lever_i;
+    refs[k].lever_j_m = lever_j;
+  }
+  if (double *rx = b[F::relative_angular_velocity_x], *ry = b[F::relative_angular_velocity_y],
+      *rz = b[F::relative_angular_velocity_z];
+      rx)
+    for (std::size_t k = first; k < end; ++k) {
+      const std::size_t i = refs[k].i, j = refs[k].j;
+      rx[k] = w[3 * i] - w[3 * j];
+      ry[k] = w[3 * i + 1] - w[3 * j + 1];
+      rz[k] = w[3 * i + 2] - w[3 * j + 2];
+    }
 }
 
 void Simulation::gather_wall_contacts(std::size_t item, ForceShare& share, ThreadState& state) {
@@ -1028,14 +1103,15 @@ void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, 
   // The shares' direct runs are disjoint and in index order: the one that may hold k is the
   // first whose run ends after it.
   const ForceShare* direct = share_first;
+  const IntegratedArrays a(p);
   for (std::size_t k = first; k < last; ++k) {
-    const bool integrated = p.motion[k] == Motion::integrated;
+    const bool integrated = a.motion[k] == Motion::integrated;
     Vec3 load = Vec3::Zero(), moment = Vec3::Zero();
     while (direct < share_last && direct->direct_last <= k) ++direct;
     if (direct < share_last && direct->direct_first <= k) {
       // Only this share reached k, and it added into the store.
-      load = p.force_N[k];
-      if (torque) moment = p.torque_N_m[k];
+      load = a.force_N[k];
+      if (torque) moment = a.torque_N_m[k];
     } else {
       // The shares' parts, exact on the step's grid (add_loads); each buffer is left at zero.
       for (ForceShare* share_at = share_first; share_at < share_last; ++share_at) {
@@ -1050,28 +1126,28 @@ void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, 
       }
     }
     // The weight last, once, off the grid: the same one rounding whoever added the contacts.
-    p.force_N[k] = (has_gravity_ && integrated) ? Vec3(p.mass_kg[k] * gravity + load) : load;
-    p.torque_N_m[k] = moment;
+    a.force_N[k] = (has_gravity_ && integrated) ? Vec3(a.mass_kg[k] * gravity + load) : load;
+    a.torque_N_m[k] = moment;
     if (!integrated) continue;
     switch (then) {
       case ThenMove::nothing: break;
       case ThenMove::half_kick:
-        kick_translation(p, k, 0.5 * dt);
-        if (torque) kick_rotation(p, k, 0.5 * dt);
+        a.kick_translation(k, 0.5 * dt);
+        if (torque) a.kick_rotation(k, 0.5 * dt);
         break;
       case ThenMove::kick_drift:
-        kick_translation(p, k, dt);
-        if (torque) kick_rotation(p, k, dt);
-        drift(p, k, dt);
+        a.kick_translation(k, dt);
+        if (torque) a.kick_rotation(k, dt);
+        a.drift(k, dt);
         break;
       case ThenMove::drift_kick:
-        drift(p, k, dt);
-        kick_translation(p, k, dt);
-        if (torque) kick_rotation(p, k, dt);
+        a.drift(k, dt);
+        a.kick_translation(k, dt);
+        if (torque) a.kick_rotation(k, dt);
         break;
     }
     if ((then == ThenMove::kick_drift || then == ThenMove::drift_kick) &&
-        list.moved_too_far(static_cast<std::uint32_t>(k), p.position_m[k]))
+        list.moved_too_far(static_cast<std::uint32_t>(k), a.position_m[k]))
       state.moved_too_far = true;
   }
 }
@@ -1106,8 +1182,9 @@ std::size_t Simulation::memory_bytes() const {
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_) bytes += g.memory_bytes();
   for (const ThreadState& s : thread_state_) {
-    bytes += heap_bytes(s.touching_candidates) + heap_bytes(s.wall_indices) + heap_bytes(s.wall_points) +
-             heap_bytes(s.scratch);
+    bytes += heap_bytes(s.touching_candidates) + heap_bytes(s.touching_interactions) +
+             heap_bytes(s.contacts_per_interaction) + heap_bytes(s.contact_integrated_ends) + heap_bytes(s.wall_indices) +
+             heap_bytes(s.wall_points) + heap_bytes(s.scratch);
     for (const Group& g : s.scratch) bytes += g.memory_bytes();
   }
   return bytes;

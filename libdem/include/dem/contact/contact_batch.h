@@ -2,6 +2,7 @@
 // The contacts one law evaluates in one pass, as a structure of arrays: one array per quantity
 // (normal x, normal y, ..., overlap, ...), so that the law's loop over the contacts loads and
 // stores whole vectors of them and the compiler can vectorise it.
+#include <algorithm>
 #include <cstddef>
 #include <memory>
 
@@ -77,10 +78,15 @@ class ContactBatch {
   void set_relative_rotation(bool held);
   /// Adds a contact (kinematics and the history it starts from; time_step_s is the batch's).
   void append(const ContactKinematics& kinematics, const ContactHistory& history) {
-    if (size_ == capacity_) reserve(capacity_ == 0 ? 16 : 2 * capacity_);
-    columns_.set_kinematics(size_, kinematics);
-    columns_.set_history(size_, history);
-    ++size_;
+    resize(size_ + 1);
+    columns_.set_kinematics(size_ - 1, kinematics);
+    columns_.set_history(size_ - 1, history);
+  }
+  /// Holds `contacts` contacts, the ones added unset: the caller writes them through columns()
+  /// (the force pass fills a run of contacts at once, in a vectorised loop).
+  void resize(std::size_t contacts) {
+    if (contacts > capacity_) reserve(std::max(contacts, capacity_ == 0 ? std::size_t{16} : 2 * capacity_));
+    size_ = contacts;
   }
 
   /// The array of field f (null when the batch does not hold it).

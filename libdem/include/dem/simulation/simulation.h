@@ -304,6 +304,10 @@ class Simulation {
     double share_s = 0.0;  ///< seconds of the last pass's items and early runs
     double work_done = 0.0;  ///< estimated cost of the pair items it ran in the last pass
     std::vector<std::uint32_t> touching_candidates;  ///< scratch of gather_pair_contacts
+    std::vector<int> touching_interactions;          ///< the same, their interactions (-1: none)
+    std::vector<std::size_t> contacts_per_interaction;  ///< of the current item
+    /// Of one group's new contacts: bit 0 set when i is integrated, bit 1 when j is.
+    std::vector<std::uint32_t> contact_integrated_ends;
     std::vector<std::uint32_t> wall_indices;
     std::vector<WallPoint> wall_points;
     /// Without contact records: the groups of the thread's current item, one per interaction.
@@ -357,6 +361,10 @@ class Simulation {
   template <bool Spring, bool Normal>
   void gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state);
   using GatherPairs = void (Simulation::*)(std::size_t, ForceShare&, ThreadState&);
+  /// The kinematics of the group's contacts from `first` on, and their levers, from their
+  /// particles (ContactRef::i, j; integrated_ends as ThreadState::contact_integrated_ends); the
+  /// batch holds their histories already.
+  void fill_pair_kinematics(Group& group, std::size_t first, const std::uint32_t* integrated_ends) const;
   GatherPairs gather_pairs_for(const NeighbourList& list) const;
   void gather_wall_contacts(std::size_t item, ForceShare& share, ThreadState& state);
   /// Runs the laws on the item's groups, writes the histories back, adds the loads and tallies
