@@ -68,7 +68,8 @@ Setup pile(bool rotation_law) {
       p.radius_m = big ? 1.5e-3 : 1.0e-3;
       p.material = (k + row) % 2 == 0 ? a : b;
       p.density_kg_per_m3 = p.material == a ? alumina.density_kg_per_m3 : steel.density_kg_per_m3;
-      const double press = 0.02 * (0.5 + 0.5 * std::abs(unit(rng))) * std::min(p.radius_m, previous_r > 0 ? previous_r : p.radius_m);
+      const double smaller = std::min(p.radius_m, previous_r > 0 ? previous_r : p.radius_m);
+      const double press = 0.02 * (0.5 + 0.5 * std::abs(unit(rng))) * smaller;
       x += k == 0 ? 0.0 : previous_r + p.radius_m - press;
       p.position_m = Vec3(x, 1e-4 * unit(rng), row * 2.0e-3 + 1e-4 * unit(rng));
       p.velocity_m_per_s = Vec3(unit(rng), unit(rng), unit(rng));

@@ -106,21 +106,29 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   spin_kick_rad_per_s_.resize(p.size() + 1);
   velocity_kick_m_per_s_.back() = spin_kick_rad_per_s_.back() = Eigen::Vector3f::Zero();
   auto block_sums = [&](std::size_t b) {
+    // The arrays as local pointers: Eigen's vector stores of the kicks may alias anything, and
+    // made the loop load every array's start again after each of them (docs/performance-history.md,
+    // "Twenty-fourth session").
+    const Motion* const motion = p.motion.data();
+    const double *const mass = p.mass_kg.data(), *const inertia = p.moment_of_inertia_kg_m2.data();
+    const Vec3 *const velocity = p.velocity_m_per_s.data(), *const spin = p.angular_velocity_rad_per_s.data(),
+               *const force = p.force_N.data(), *const torque = p.torque_N_m.data();
+    Eigen::Vector3f *const velocity_kick = velocity_kick_m_per_s_.data(), *const spin_kick = spin_kick_rad_per_s_.data();
     ParticleSums s;
     for (std::size_t k = b * particles_per_block, end = std::min(p.size(), k + particles_per_block); k < end; ++k) {
       Vec3 dv = Vec3::Zero(), dw = Vec3::Zero();
-      if (p.motion[k] != Motion::prescribed) {
-        s.translational_J += 0.5 * p.mass_kg[k] * p.velocity_m_per_s[k].squaredNorm();
-        s.rotational_J += 0.5 * p.moment_of_inertia_kg_m2[k] * p.angular_velocity_rad_per_s[k].squaredNorm();
-        s.gravity_W += p.mass_kg[k] * g.dot(p.velocity_m_per_s[k]);
+      if (motion[k] != Motion::prescribed) {
+        s.translational_J += 0.5 * mass[k] * velocity[k].squaredNorm();
+        s.rotational_J += 0.5 * inertia[k] * spin[k].squaredNorm();
+        s.gravity_W += mass[k] * g.dot(velocity[k]);
       }
-      if (p.motion[k] == Motion::integrated) {
-        dv = p.force_N[k] * (half_dt / p.mass_kg[k]);
-        dw = p.torque_N_m[k] * (half_dt / p.moment_of_inertia_kg_m2[k]);
-        s.contact_kick_W += (p.force_N[k] - p.mass_kg[k] * g).dot(dv) + p.torque_N_m[k].dot(dw);
+      if (motion[k] == Motion::integrated) {
+        dv = force[k] * (half_dt / mass[k]);
+        dw = torque[k] * (half_dt / inertia[k]);
+        s.contact_kick_W += (force[k] - mass[k] * g).dot(dv) + torque[k].dot(dw);
       }
-      velocity_kick_m_per_s_[k] = dv.cast<float>();
-      spin_kick_rad_per_s_[k] = dw.cast<float>();
+      velocity_kick[k] = dv.cast<float>();
+      spin_kick[k] = dw.cast<float>();
     }
     particle_sums_[b] = s;
   };

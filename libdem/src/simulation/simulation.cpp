@@ -871,7 +871,8 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
       columns.set_history(k, continues ? list.pair_history_kept<Spring, Normal>(u) : ContactHistory{});
       slot[k] = u;
       refs[k] = {c.i, c.j, ContactRef::no_wall, 0.0, 0.0};
-      ends[k - first] = std::uint32_t{p.motion[c.i] == Motion::integrated} | std::uint32_t{p.motion[c.j] == Motion::integrated} << 1;
+      ends[k - first] = std::uint32_t{p.motion[c.i] == Motion::integrated} |
+                        std::uint32_t{p.motion[c.j] == Motion::integrated} << 1;
       ++k;
     }
     fill_pair_kinematics(group, first, integrated.data());
@@ -924,7 +925,8 @@ void Simulation::fill_pair_kinematics(Group& group, std::size_t first, const std
     // vectorise the loop with bool selects, nor with the store's one-byte motions gathered).
     const double free_i = double(integrated_ends[k - first] & 1u), free_j = double(integrated_ends[k - first] >> 1);
     const double inverse_i = free_i != 0.0 ? 1.0 / mass[i] : 0.0, inverse_j = free_j != 0.0 ? 1.0 / mass[j] : 0.0;
-    effective_mass[k] = free_i + free_j == 2.0 ? mass[i] * mass[j] / (mass[i] + mass[j]) : 1.0 / (inverse_i + inverse_j);
+    effective_mass[k] =
+        free_i + free_j == 2.0 ? mass[i] * mass[j] / (mass[i] + mass[j]) : 1.0 / (inverse_i + inverse_j);
     refs[k].lever_i_m = lever_i;
     refs[k].lever_j_m = lever_j;
   }

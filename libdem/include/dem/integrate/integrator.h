@@ -33,7 +33,8 @@ struct IntegratedArrays {
   explicit IntegratedArrays(ParticleStore& p)
       : position_m(p.position_m.data()), velocity_m_per_s(p.velocity_m_per_s.data()),
         angular_velocity_rad_per_s(p.angular_velocity_rad_per_s.data()), force_N(p.force_N.data()),
-        torque_N_m(p.torque_N_m.data()), mass_kg(p.mass_kg.data()), moment_of_inertia_kg_m2(p.moment_of_inertia_kg_m2.data()),
+        torque_N_m(p.torque_N_m.data()), mass_kg(p.mass_kg.data()),
+        moment_of_inertia_kg_m2(p.moment_of_inertia_kg_m2.data()),
         motion(p.motion.data()) {}
 
   void kick_translation(std::size_t k, double dt_s) const { velocity_m_per_s[k] += force_N[k] * (dt_s / mass_kg[k]); }
