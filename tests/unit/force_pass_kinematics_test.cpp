@@ -66,7 +66,7 @@ Setup pile(bool rotation_law) {
       p.id = row * per_row + k;
       const bool big = (k * 7 + row) % 3 == 0;
       p.radius_m = big ? 1.5e-3 : 1.0e-3;
-      p.material = (k + row) % 2 == 0 ? a : b;
+      p.material = (k / 3 + row) % 2 == 0 ? a : b;  // runs of three: a-a, a-b and b-b neighbours
       p.density_kg_per_m3 = p.material == a ? alumina.density_kg_per_m3 : steel.density_kg_per_m3;
       const double smaller = std::min(p.radius_m, previous_r > 0 ? previous_r : p.radius_m);
       const double press = 0.02 * (0.5 + 0.5 * std::abs(unit(rng))) * smaller;
@@ -120,9 +120,10 @@ void check_kinematics(bool rotation_law) {
       else
         CHECK(k.relative_angular_velocity_rad_per_s == Vec3::Zero());  // the batch holds no such arrays
     });
-  // Every pressed neighbour along a row touches, and the groups are larger than a SIMD width.
+  // Every pressed neighbour along a row touches; the contacts come in more than one group (the
+  // interactions of the two materials), and groups larger than a SIMD width.
   CHECK(contacts >= 78);
-  for (const auto& [group, count] : per_group) CHECK(count > 0);
+  CHECK(per_group.size() >= 2);
   std::size_t largest = 0;
   for (const auto& [group, count] : per_group) largest = std::max(largest, count);
   CHECK(largest > 16);
