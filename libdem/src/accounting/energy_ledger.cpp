@@ -109,26 +109,55 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     // The arrays as local pointers: Eigen's vector stores of the kicks may alias anything, and
     // made the loop load every array's start again after each of them (docs/performance-history.md,
     // "Twenty-fourth session").
-    const Motion* const motion = p.motion.data();
     const double *const mass = p.mass_kg.data(), *const inertia = p.moment_of_inertia_kg_m2.data();
-    const Vec3 *const velocity = p.velocity_m_per_s.data(), *const spin = p.angular_velocity_rad_per_s.data(),
-               *const force = p.force_N.data(), *const torque = p.torque_N_m.data();
-    Eigen::Vector3f *const velocity_kick = velocity_kick_m_per_s_.data(), *const spin_kick = spin_kick_rad_per_s_.data();
+    const double *const velocity = p.velocity_m_per_s.data()->data(), *const spin = p.angular_velocity_rad_per_s.data()->data(),
+                 *const force = p.force_N.data()->data(), *const torque = p.torque_N_m.data()->data();
+    float *const velocity_kick = velocity_kick_m_per_s_.data()->data(), *const spin_kick = spin_kick_rad_per_s_.data()->data();
+    const double gx = g.x(), gy = g.y(), gz = g.z();
+    // By runs of bodies, as observe_group: first every body's terms as if it were integrated, in
+    // plain doubles, so that the compiler vectorises the loop, divisions and all (GCC does not
+    // with the store's one-byte motions read in it); then the run's prescribed balls' terms set
+    // to zero; then the terms added in index order: the sums of the loop body by body, bit for bit.
+    constexpr std::size_t run = 128;
+    double translational[run], rotational[run], gravity[run], kick[run];
+    const std::size_t block_first = b * particles_per_block;
+    const std::size_t block_end = std::min(p.size(), block_first + particles_per_block);
+    const std::uint32_t* const prescribed_begin = prescribed_index_.data();
+    const std::uint32_t* const prescribed_end = prescribed_begin + prescribed_index_.size();
+    const std::uint32_t* prescribed = std::lower_bound(prescribed_begin, prescribed_end, std::uint32_t(block_first));
     ParticleSums s;
-    for (std::size_t k = b * particles_per_block, end = std::min(p.size(), k + particles_per_block); k < end; ++k) {
-      Vec3 dv = Vec3::Zero(), dw = Vec3::Zero();
-      if (motion[k] != Motion::prescribed) {
-        s.translational_J += 0.5 * mass[k] * velocity[k].squaredNorm();
-        s.rotational_J += 0.5 * inertia[k] * spin[k].squaredNorm();
-        s.gravity_W += mass[k] * g.dot(velocity[k]);
+    for (std::size_t first = block_first; first < block_end; first += run) {
+      const std::size_t count = std::min(run, block_end - first);
+      DEM_INDEPENDENT_ITERATIONS
+      for (std::size_t q = 0; q < count; ++q) {
+        const std::size_t k = first + q;
+        const double m = mass[k], v_x = velocity[3 * k], v_y = velocity[3 * k + 1], v_z = velocity[3 * k + 2];
+        const double w_x = spin[3 * k], w_y = spin[3 * k + 1], w_z = spin[3 * k + 2];
+        const double f_x = force[3 * k], f_y = force[3 * k + 1], f_z = force[3 * k + 2];
+        const double t_x = torque[3 * k], t_y = torque[3 * k + 1], t_z = torque[3 * k + 2];
+        translational[q] = 0.5 * m * (v_x * v_x + v_y * v_y + v_z * v_z);
+        rotational[q] = 0.5 * inertia[k] * (w_x * w_x + w_y * w_y + w_z * w_z);
+        gravity[q] = m * (gx * v_x + gy * v_y + gz * v_z);
+        const double per_mass = half_dt / m, per_inertia = half_dt / inertia[k];
+        const double dv_x = f_x * per_mass, dv_y = f_y * per_mass, dv_z = f_z * per_mass;
+        const double dw_x = t_x * per_inertia, dw_y = t_y * per_inertia, dw_z = t_z * per_inertia;
+        kick[q] = ((f_x - m * gx) * dv_x + (f_y - m * gy) * dv_y + (f_z - m * gz) * dv_z) +
+                  (t_x * dw_x + t_y * dw_y + t_z * dw_z);
+        velocity_kick[3 * k] = float(dv_x), velocity_kick[3 * k + 1] = float(dv_y), velocity_kick[3 * k + 2] = float(dv_z);
+        spin_kick[3 * k] = float(dw_x), spin_kick[3 * k + 1] = float(dw_y), spin_kick[3 * k + 2] = float(dw_z);
       }
-      if (motion[k] == Motion::integrated) {
-        dv = force[k] * (half_dt / mass[k]);
-        dw = torque[k] * (half_dt / inertia[k]);
-        s.contact_kick_W += (force[k] - mass[k] * g).dot(dv) + torque[k].dot(dw);
+      for (; prescribed < prescribed_end && *prescribed < first + count; ++prescribed) {
+        const std::size_t q = *prescribed - first;
+        translational[q] = rotational[q] = gravity[q] = kick[q] = 0.0;
+        std::fill_n(velocity_kick + 3 * *prescribed, 3, 0.0f);
+        std::fill_n(spin_kick + 3 * *prescribed, 3, 0.0f);
       }
-      velocity_kick[k] = dv.cast<float>();
-      spin_kick[k] = dw.cast<float>();
+      for (std::size_t q = 0; q < count; ++q) {
+        s.translational_J += translational[q];
+        s.rotational_J += rotational[q];
+        s.gravity_W += gravity[q];
+        s.contact_kick_W += kick[q];
+      }
     }
     particle_sums_[b] = s;
   };
