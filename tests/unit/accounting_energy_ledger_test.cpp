@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "dem/accounting/energy_ledger.h"
 #include "dem/contact/dashpot.h"
@@ -26,11 +27,12 @@ void add_bouncing_balls(Simulation& sim) {
   for (int k = 0; k < 5; ++k) sim.particles().add({-1, 0, radius, rho, x[k], v[k], {0, 0, 30.0 * k}});
 }
 
-// A five-ball blade turning at 120 rpm in a 22 mm pot, with six balls in its way.
-const RotatingBody& add_stirred_scene(Simulation& sim) {
+// A five-ball blade turning at 120 rpm (reached after ramp_time_s) in a 22 mm pot, with six
+// balls in its way.
+const RotatingBody& add_stirred_scene(Simulation& sim, double ramp_time_s = 0.0) {
   test::add_pot(sim, 22e-3, 12e-3);
   const RotatingBody& blade =
-      test::add_blade(sim, {4.5e-3, 7.5e-3, 10.5e-3, 13.5e-3, 16.5e-3}, 2.5e-3, radius, {120.0, 0.0});
+      test::add_blade(sim, {4.5e-3, 7.5e-3, 10.5e-3, 13.5e-3, 16.5e-3}, 2.5e-3, radius, {120.0, ramp_time_s});
   const double rho = sim.interactions().materials()[0].density_kg_per_m3;
   const double r[] = {6e-3, 10e-3, 14e-3, 8e-3, 12e-3, 17e-3};
   const double angle[] = {0.8, 1.4, 2.0, 2.7, 3.6, 4.6};
@@ -394,4 +396,30 @@ TEST_CASE("Energy ledger: needs no contact records, and refuses a step whose for
   }
   sim->step();  // the scope removed the ledger: stepping on must not reach it
   CHECK(sim->step_count() == 3);
+}
+
+TEST_CASE("Energy ledger: its kinetic energy is the integrated balls' alone, while the blade speeds up",
+          "[accounting][energy]") {
+  // The blade balls' kinetic energy grows with the ramp; the ledger must leave it out, as
+  // Simulation::kinetic_energy_J() does. Verlet's samples hold the state after each step, the
+  // Euler schemes' the state one step back (the balance starts after the second step).
+  for (Integrator integrator : {Integrator::velocity_verlet, Integrator::forward_euler}) {
+    auto sim = test::one_material({2e-7, integrator, gravity, 0.0}, study_law());
+    add_stirred_scene(*sim, 0.02);
+    EnergyLedger ledger;
+    sim->add_contact_observer(ledger);
+    std::vector<double> kinetic_J;  // after each step
+    while (sim->time_s() < 0.1) {
+      sim->step();
+      ledger.observe(*sim);
+      kinetic_J.push_back(sim->kinetic_energy_J());
+    }
+    const EnergyBalance b = ledger.total();
+    const bool verlet = integrator == Integrator::velocity_verlet;
+    const double expected = verlet ? kinetic_J.back() - kinetic_J.front() : kinetic_J[kinetic_J.size() - 2] - kinetic_J[0];
+    INFO(to_string(integrator) << ": " << describe(b));
+    CHECK(b.stirrer_work_J > 1e-6);
+    CHECK(std::abs(expected) > 1e-7);
+    CHECK(b.translational_kinetic_change_J + b.rotational_kinetic_change_J == Approx(expected).epsilon(1e-10));
+  }
 }

@@ -117,7 +117,8 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     // By runs of bodies, as observe_group: first every body's terms as if it were integrated, in
     // plain doubles, so that the compiler vectorises the loop, divisions and all (GCC does not
     // with the store's one-byte motions read in it); then the run's prescribed balls' terms set
-    // to zero; then the terms added in index order: the sums of the loop body by body, bit for bit.
+    // to zero; then the terms added in index order: the sums of the loop body by body, bit for bit
+    // (docs/performance-history.md, "Twenty-fifth session": the driver 0.985 of the time).
     constexpr std::size_t run = 128;
     double translational[run], rotational[run], gravity[run], kick[run];
     const std::size_t block_first = b * particles_per_block;
