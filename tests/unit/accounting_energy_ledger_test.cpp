@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <sstream>
-#include <vector>
 
 #include "dem/accounting/energy_ledger.h"
 #include "dem/contact/dashpot.h"
@@ -408,15 +407,18 @@ TEST_CASE("Energy ledger: its kinetic energy is the integrated balls' alone, whi
     add_stirred_scene(*sim, 0.02);
     EnergyLedger ledger;
     sim->add_contact_observer(ledger);
-    std::vector<double> kinetic_J;  // after each step
+    // After the first step, the one before the last and the last.
+    double first_J = 0.0, previous_J = 0.0, last_J = 0.0;
     while (sim->time_s() < 0.1) {
       sim->step();
       ledger.observe(*sim);
-      kinetic_J.push_back(sim->kinetic_energy_J());
+      previous_J = last_J;
+      last_J = sim->kinetic_energy_J();
+      if (sim->step_count() == 1) first_J = last_J;
     }
     const EnergyBalance b = ledger.total();
     const bool verlet = integrator == Integrator::velocity_verlet;
-    const double expected = verlet ? kinetic_J.back() - kinetic_J.front() : kinetic_J[kinetic_J.size() - 2] - kinetic_J[0];
+    const double expected = (verlet ? last_J : previous_J) - first_J;
     INFO(to_string(integrator) << ": " << describe(b));
     CHECK(b.stirrer_work_J > 1e-6);
     CHECK(std::abs(expected) > 1e-7);

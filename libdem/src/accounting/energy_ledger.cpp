@@ -105,7 +105,14 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   velocity_kick_m_per_s_.resize(p.size() + 1);
   spin_kick_rad_per_s_.resize(p.size() + 1);
   velocity_kick_m_per_s_.back() = spin_kick_rad_per_s_.back() = Eigen::Vector3f::Zero();
-  auto block_sums = [&](std::size_t b) {
+  // A block's prescribed balls: prescribed_index_[from, to).
+  auto prescribed_in_block = [&](std::size_t b) {
+    const std::size_t first = b * particles_per_block, last = std::min(p.size(), first + particles_per_block);
+    const auto begin = prescribed_index_.begin(), end = prescribed_index_.end();
+    return std::pair<std::size_t, std::size_t>(std::lower_bound(begin, end, first) - begin,
+                                               std::lower_bound(begin, end, last) - begin);
+  };
+  auto block_sums = [&](std::size_t b, std::size_t from, std::size_t to) {
     // The arrays as local pointers: Eigen's vector stores of the kicks may alias anything, and
     // made the loop load every array's start again after each of them (docs/performance-history.md,
     // "Twenty-fourth session").
@@ -123,9 +130,7 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     double translational[run], rotational[run], gravity[run], kick[run];
     const std::size_t block_first = b * particles_per_block;
     const std::size_t block_end = std::min(p.size(), block_first + particles_per_block);
-    const std::uint32_t* const prescribed_begin = prescribed_index_.data();
-    const std::uint32_t* const prescribed_end = prescribed_begin + prescribed_index_.size();
-    const std::uint32_t* prescribed = std::lower_bound(prescribed_begin, prescribed_end, std::uint32_t(block_first));
+    const std::uint32_t *prescribed = prescribed_index_.data() + from, *const prescribed_end = prescribed_index_.data() + to;
     ParticleSums s;
     for (std::size_t first = block_first; first < block_end; first += run) {
       const std::size_t count = std::min(run, block_end - first);
@@ -167,11 +172,9 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   // by the index they had then; the last block takes any index past the store's end). Here, on
   // the thread that summed their loads: read on one thread, with the driver's blade torques, they
   // took about 2% of the two-thread driver's time (docs/performance-history.md, "Twentieth session").
-  auto block_stirrer_power = [&](std::size_t b) {
+  auto block_stirrer_power = [&](std::size_t b, std::size_t from, std::size_t to) {
     const std::size_t first = b * particles_per_block, last = std::min(p.size(), first + particles_per_block);
-    const auto from = std::lower_bound(prescribed_index_.begin(), prescribed_index_.end(), first) - prescribed_index_.begin();
-    const auto to = std::lower_bound(prescribed_index_.begin(), prescribed_index_.end(), last) - prescribed_index_.begin();
-    for (auto m = from; m < to; ++m) {
+    for (std::size_t m = from; m < to; ++m) {
       const std::uint32_t k = prescribed_index_[m];
       current_prescribed_[m] = {p.id[k], k, p.velocity_m_per_s[k], p.angular_velocity_rad_per_s[k]};
     }
@@ -185,8 +188,9 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
     particle_sums_[b].stirrer_W = power;
   };
   sim.for_each_particle_block_on_threads(particles_per_block, [&](std::size_t b) {
-    block_sums(b);
-    block_stirrer_power(b);
+    const auto [from, to] = prescribed_in_block(b);
+    block_sums(b, from, to);
+    block_stirrer_power(b, from, to);
   });
   double translational = 0.0, rotational = 0.0, gravity_power = 0.0, contact_kick_power = 0.0, stirrer_power_W = 0.0;
   for (const ParticleSums& s : particle_sums_) {
