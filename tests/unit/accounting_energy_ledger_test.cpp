@@ -257,8 +257,8 @@ TEST_CASE("Energy ledger: intervals partition the total", "[accounting][energy]"
 
 TEST_CASE("Energy ledger: reordering the store between steps keeps the blade velocities right",
           "[accounting][energy]") {
-  // The Euler schemes pair the forces of a step with the blade velocities kept from the step
-  // before, found again by stable id after the store was reordered.
+  // The Euler schemes pair the forces of a step with the blade velocities of the state they were
+  // evaluated on: the ledger finds the blade balls again after the store was reordered.
   auto sim = test::one_material({1e-6, Integrator::forward_euler, gravity, 0.0}, restitution_law());
   add_stirred_scene(*sim);
   EnergyLedger ledger;

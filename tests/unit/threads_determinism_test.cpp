@@ -32,6 +32,7 @@
 #include "dem/core/error.h"
 #include "dem/geometry/rotating_body.h"
 #include "dem/particles/prescribed_motion.h"
+#include "dem/simulation/contact_pass_observer.h"
 #include "support/accounting_scenes.h"
 #include "support/scenes.h"
 
@@ -384,6 +385,84 @@ TEST_CASE("Threads: the particle blocks on the threads are each visited once, al
       for (const auto& v : visits) once += v == 1;
       CHECK(once == blocks);
     }
+  }
+}
+
+namespace {
+/// An observer that finishes in the pass: what it saw there of each block and group, and when.
+class FinishProbe final : public ContactPassObserver {
+ public:
+  void start_pass(const Simulation& sim, std::size_t groups) override {
+    const std::size_t n = sim.particles().size(), block = Simulation::observer_block_particles;
+    block_visits = std::vector<std::atomic<int>>((n + block - 1) / block);
+    group_visits = std::vector<std::atomic<int>>(groups);
+    group_contacts.assign(groups, 0);
+    groups_before_last_block = 0;
+    blocks_done = 0;
+    velocity_m_per_s.assign(n, Vec3::Zero());
+  }
+  void observe_group(const Simulation&, const ObservedContactGroup& group) override {
+    group_contacts[group.index] = group.size;
+  }
+  bool finishes_in_pass() const override { return true; }
+  void finish_block(const Simulation& sim, std::size_t b) override {
+    const ParticleStore& p = sim.particles();
+    const std::size_t first = b * Simulation::observer_block_particles;
+    for (std::size_t k = first; k < std::min(p.size(), first + Simulation::observer_block_particles); ++k)
+      velocity_m_per_s[k] = p.velocity_m_per_s[k];
+    ++block_visits[b];
+    ++blocks_done;
+  }
+  void finish_group(const Simulation&, std::size_t group) override {
+    ++group_visits[group];
+    if (blocks_done != block_visits.size()) ++groups_before_last_block;
+  }
+  std::vector<std::atomic<int>> block_visits, group_visits;
+  std::vector<std::size_t> group_contacts;
+  std::atomic<std::size_t> blocks_done{0}, groups_before_last_block{0};
+  std::vector<Vec3> velocity_m_per_s;  ///< every body's, as finish_block saw it
+};
+
+std::size_t visited_once(const std::vector<std::atomic<int>>& visits) {
+  std::size_t once = 0;
+  for (const auto& v : visits) once += v == 1;
+  return once;
+}
+}  // namespace
+
+TEST_CASE("Threads: an observer's finish in the pass sees every body moved, each block once, then each group once",
+          "[simulation][threads]") {
+  // Forward Euler moves the media in the pass and the blade after it: at the finish the media
+  // are at t + dt and the blade balls still at t.
+  for (int threads : {1, 2, 3}) {
+    INFO(threads << " threads");
+    auto sim = mill_like_scene(threads, Integrator::forward_euler, false);
+    FinishProbe probe;
+    sim->add_contact_observer(probe);
+    sim->step();  // the first step starts the simulation, which sets the blade's velocities
+    for (int s = 0; s < 30; ++s) {
+      const ParticleStore& p = sim->particles();
+      std::vector<Vec3> before(p.size());  // by stable id: the step may reorder the store
+      for (std::size_t k = 0; k < p.size(); ++k) before[p.id[k]] = p.velocity_m_per_s[k];
+      sim->step();
+      std::size_t as_after = 0, integrated = 0, blade_as_before = 0;
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        const bool media = p.motion[k] == Motion::integrated;
+        integrated += media;
+        as_after += media && probe.velocity_m_per_s[k] == p.velocity_m_per_s[k];
+        const Vec3& v_before = before[p.id[k]];
+        blade_as_before += !media && probe.velocity_m_per_s[k] == v_before && v_before != p.velocity_m_per_s[k];
+      }
+      CHECK(as_after == integrated);
+      CHECK(blade_as_before == p.size() - integrated);
+      CHECK(visited_once(probe.block_visits) == probe.block_visits.size());
+      CHECK(visited_once(probe.group_visits) == probe.group_visits.size());
+      CHECK(probe.groups_before_last_block == 0);
+      std::size_t contacts = 0;
+      for (std::size_t n : probe.group_contacts) contacts += n;
+      CHECK(contacts == sim->contact_totals().pair_contacts + sim->contact_totals().wall_contacts);
+    }
+    CHECK(sim->threads_used() == threads);
   }
 }
 

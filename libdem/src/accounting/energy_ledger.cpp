@@ -31,13 +31,13 @@ double EnergyBalance::reference_energy_J() const {
 namespace {
 double relative(double error_J, double reference_J) { return error_J == 0.0 ? 0.0 : std::abs(error_J) / reference_J; }
 
-// The sample's sums run on the threads of the last force pass, in parts fixed by the store and
-// the contact groups, not by the threads: blocks of this many particles, each summed in index
-// order, each on the thread that moved it (Simulation::for_each_particle_block_on_threads; split
-// evenly by count instead, two threads' driver took 1.006 times as long: the blocks between the
-// halves' boundary and the regions' were read from the other core), and the contact groups (each
-// on the thread that evaluated it, Simulation::for_each_contact_group_on_threads), then the
-// parts' sums in order. So the ledger is the same on any number of threads.
+// The sample's sums run on the threads of the force pass, at its end, in parts fixed by the store
+// and the contact groups, not by the threads: blocks of this many particles, each summed in index
+// order, each on the thread that moved it (ContactPassObserver::finish_block; split evenly by
+// count instead, two threads' driver took 1.006 times as long: the blocks between the halves'
+// boundary and the regions' were read from the other core), and the contact groups (each on the
+// thread that evaluated it, finish_group), then the parts' sums in order. So the ledger is the
+// same on any number of threads.
 constexpr std::size_t particles_per_block = Simulation::observer_block_particles;
 }  // namespace
 
@@ -58,175 +58,150 @@ double EnergyBalance::relative_contact_balance_error() const {
 //   which the trapezoidal rule dt (P_n + P_n+1)/2 matches to O(dt^3) per step.
 // - the Euler schemes evaluate F_n on the state at t_n and apply it over the whole step, so the
 //   work of the step is dt F_n . (v_n + v_n+1)/2: exactly the kinetic energy the kick gives
-//   (v_n+1 - v_n = F_n dt / m in both). After the step the store holds x, v at t_n+1 but forces
-//   and contact totals at t_n; the sample at t_n joins those totals with the kinetic energy,
-//   gravity power and blade velocities kept from the previous observation (the state the forces
-//   were evaluated on), and the work of the step is dt P(t_n) (left-point rule). The first
-//   observation only keeps that state, so the balance starts one step later.
+//   (v_n+1 - v_n = F_n dt / m in both). At the end of the pass the store holds x, v at t_n+1 but
+//   forces and contact totals at t_n (and the blade balls still at t_n: the motions move them
+//   after the pass); the sample at t_n joins those totals with the kinetic energy and gravity
+//   power kept from the previous sample (the state the forces were evaluated on), and the work
+//   of the step is dt P(t_n) (left-point rule). The first observation only keeps that state, so
+//   the balance starts one step later.
 // The contact power F . v_rel takes the velocities in the kinematics (those the forces were
 // evaluated with: v_n+1/2 for Verlet, v_n for Euler) plus the half kick F dt / 2m (and
 // T dt / 2I) of the forces in the store: v_n+1 for Verlet, (v_n + v_n+1)/2 for Euler, as above.
 // Blade balls are not kicked: their velocity at the force time is prescribed.
-std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& sim) {
+//
+// The sums are taken at the end of the force pass, on its threads (finish_block, finish_group),
+// and observe() adds them up.
+void EnergyLedger::start_pass(const Simulation& sim, std::size_t groups) {
   const ParticleStore& p = sim.particles();
-  const Vec3& g = sim.settings().gravity_m_per_s2;
-  require_pass_of_last_step(sim, pass_step_, groups_.size(), "EnergyLedger: the ledger did not see",
-                            "; add it to the simulation (Simulation::add_contact_observer) before the first step");
-  const bool verlet = sim.settings().integrator == Integrator::velocity_verlet;
-  const double half_dt = 0.5 * sim.settings().time_step_s;
+  pass_step_ = sim.step_count();
+  groups_.resize(groups);
+  for (GroupPart& part : groups_) {
+    part.at_law_velocities = ContactSums{};
+    part.kick_term_count = 0;
+  }
   // The prescribed balls are looked for again only when the store's layout changes (a reorder
-  // or an added ball): a scan of every ball's motion took a tenth of this function's samples.
+  // or an added ball): a scan of every ball's motion took a tenth of the sample's time.
   if (prescribed_layout_ != p.layout_version()) {
     prescribed_index_.clear();
     for (std::uint32_t k = 0; k < p.size(); ++k)
       if (p.motion[k] == Motion::prescribed) prescribed_index_.push_back(k);
     prescribed_layout_ = p.layout_version();
   }
-  current_prescribed_.resize(prescribed_index_.size());
-  const bool complete = verlet || have_previous_state_;
-  // Power the media receive from the stirrer: minus that of the contact loads on its balls.
-  auto stirrer_power = [&p](const PrescribedVelocity* first, const PrescribedVelocity* last) {
-    double power = 0.0;
-    for (const PrescribedVelocity* b = first; b < last; ++b) {
-      const std::uint32_t k = (b->index < p.size() && p.id[b->index] == b->id) ? b->index : p.index_of(b->id);
-      power -= p.force_N[k].dot(b->velocity_m_per_s) + p.torque_N_m[k].dot(b->angular_velocity_rad_per_s);
-    }
-    return power;
-  };
-  auto in_block = [](const std::vector<PrescribedVelocity>& balls, std::size_t first, std::size_t last) {
-    auto below = [](std::size_t k) { return [k](const PrescribedVelocity& b) { return b.index < k; }; };
-    const PrescribedVelocity *begin = balls.data(), *end = begin + balls.size();
-    return std::pair{std::partition_point(begin, end, below(first)), std::partition_point(begin, end, below(last))};
-  };
   particle_sums_.assign((p.size() + particles_per_block - 1) / particles_per_block, ParticleSums{});
-  // Each body's half kick, once: the contacts' loop below reads them, with no division. The
-  // sums in locals: in the block's ParticleSums every kick stored made the next body reload them
-  // (aliasing), a chain through memory.
+  // Each body's half kick, once: the contacts' terms (finish_group) read them, with no division.
   velocity_kick_m_per_s_.resize(p.size() + 1);
   spin_kick_rad_per_s_.resize(p.size() + 1);
   velocity_kick_m_per_s_.back() = spin_kick_rad_per_s_.back() = Eigen::Vector3f::Zero();
-  // A block's prescribed balls: prescribed_index_[from, to).
-  auto prescribed_in_block = [&](std::size_t b) {
-    const std::size_t first = b * particles_per_block, last = std::min(p.size(), first + particles_per_block);
-    const auto begin = prescribed_index_.begin(), end = prescribed_index_.end();
-    return std::pair<std::size_t, std::size_t>(std::lower_bound(begin, end, first) - begin,
-                                               std::lower_bound(begin, end, last) - begin);
-  };
-  auto block_sums = [&](std::size_t b, std::size_t from, std::size_t to) {
-    // The arrays as local pointers: Eigen's vector stores of the kicks may alias anything, and
-    // made the loop load every array's start again after each of them (docs/performance-history.md,
-    // "Twenty-fourth session").
-    const double *const mass = p.mass_kg.data(), *const inertia = p.moment_of_inertia_kg_m2.data();
-    const double *const velocity = p.velocity_m_per_s.data()->data(), *const spin = p.angular_velocity_rad_per_s.data()->data(),
-                 *const force = p.force_N.data()->data(), *const torque = p.torque_N_m.data()->data();
-    float *const velocity_kick = velocity_kick_m_per_s_.data()->data(), *const spin_kick = spin_kick_rad_per_s_.data()->data();
-    const double gx = g.x(), gy = g.y(), gz = g.z();
-    // By runs of bodies, as observe_group: first every body's terms as if it were integrated, in
-    // plain doubles, so that the compiler vectorises the loop, divisions and all (GCC does not
-    // with the store's one-byte motions read in it); then the run's prescribed balls' terms set
-    // to zero; then the terms added in index order: the sums of the loop body by body, bit for bit
-    // (docs/performance-history.md, "Twenty-fifth session": the driver 0.985 of the time).
-    constexpr std::size_t run = 128;
-    double translational[run], rotational[run], gravity[run], kick[run];
-    const std::size_t block_first = b * particles_per_block;
-    const std::size_t block_end = std::min(p.size(), block_first + particles_per_block);
-    const std::uint32_t *prescribed = prescribed_index_.data() + from, *const prescribed_end = prescribed_index_.data() + to;
-    ParticleSums s;
-    for (std::size_t first = block_first; first < block_end; first += run) {
-      const std::size_t count = std::min(run, block_end - first);
-      DEM_INDEPENDENT_ITERATIONS
-      for (std::size_t q = 0; q < count; ++q) {
-        const std::size_t k = first + q;
-        const double m = mass[k], v_x = velocity[3 * k], v_y = velocity[3 * k + 1], v_z = velocity[3 * k + 2];
-        const double w_x = spin[3 * k], w_y = spin[3 * k + 1], w_z = spin[3 * k + 2];
-        const double f_x = force[3 * k], f_y = force[3 * k + 1], f_z = force[3 * k + 2];
-        const double t_x = torque[3 * k], t_y = torque[3 * k + 1], t_z = torque[3 * k + 2];
-        translational[q] = 0.5 * m * (v_x * v_x + v_y * v_y + v_z * v_z);
-        rotational[q] = 0.5 * inertia[k] * (w_x * w_x + w_y * w_y + w_z * w_z);
-        gravity[q] = m * (gx * v_x + gy * v_y + gz * v_z);
-        const double per_mass = half_dt / m, per_inertia = half_dt / inertia[k];
-        const double dv_x = f_x * per_mass, dv_y = f_y * per_mass, dv_z = f_z * per_mass;
-        const double dw_x = t_x * per_inertia, dw_y = t_y * per_inertia, dw_z = t_z * per_inertia;
-        kick[q] = ((f_x - m * gx) * dv_x + (f_y - m * gy) * dv_y + (f_z - m * gz) * dv_z) +
-                  (t_x * dw_x + t_y * dw_y + t_z * dw_z);
-        velocity_kick[3 * k] = float(dv_x), velocity_kick[3 * k + 1] = float(dv_y), velocity_kick[3 * k + 2] = float(dv_z);
-        spin_kick[3 * k] = float(dw_x), spin_kick[3 * k + 1] = float(dw_y), spin_kick[3 * k + 2] = float(dw_z);
-      }
-      for (; prescribed < prescribed_end && *prescribed < first + count; ++prescribed) {
-        const std::size_t q = *prescribed - first;
-        translational[q] = rotational[q] = gravity[q] = kick[q] = 0.0;
-        std::fill_n(velocity_kick + 3 * *prescribed, 3, 0.0f);
-        std::fill_n(spin_kick + 3 * *prescribed, 3, 0.0f);
-      }
-      for (std::size_t q = 0; q < count; ++q) {
-        s.translational_J += translational[q];
-        s.rotational_J += rotational[q];
-        s.gravity_W += gravity[q];
-        s.contact_kick_W += kick[q];
-      }
+  contact_sums_.assign(groups, ContactSums{});
+}
+
+void EnergyLedger::finish_block(const Simulation& sim, std::size_t b) {
+  const ParticleStore& p = sim.particles();
+  const Vec3& g = sim.settings().gravity_m_per_s2;
+  const double half_dt = 0.5 * sim.settings().time_step_s;
+  const std::size_t block_first = b * particles_per_block;
+  const std::size_t block_end = std::min(p.size(), block_first + particles_per_block);
+  // The block's prescribed balls.
+  const std::uint32_t *const all_first = prescribed_index_.data(), *const all_end = all_first + prescribed_index_.size();
+  const std::uint32_t* const prescribed_first = std::lower_bound(all_first, all_end, block_first);
+  const std::uint32_t* const prescribed_end = std::lower_bound(prescribed_first, all_end, block_end);
+  // The arrays as local pointers: Eigen's vector stores of the kicks may alias anything, and
+  // made the loop load every array's start again after each of them (docs/performance-history.md,
+  // "Twenty-fourth session").
+  const double *const mass = p.mass_kg.data(), *const inertia = p.moment_of_inertia_kg_m2.data();
+  const double *const velocity = p.velocity_m_per_s.data()->data(), *const spin = p.angular_velocity_rad_per_s.data()->data(),
+               *const force = p.force_N.data()->data(), *const torque = p.torque_N_m.data()->data();
+  float *const velocity_kick = velocity_kick_m_per_s_.data()->data(), *const spin_kick = spin_kick_rad_per_s_.data()->data();
+  const double gx = g.x(), gy = g.y(), gz = g.z();
+  // By runs of bodies, as observe_group: first every body's terms as if it were integrated, in
+  // plain doubles, so that the compiler vectorises the loop, divisions and all (GCC does not
+  // with the store's one-byte motions read in it); then the run's prescribed balls' terms set
+  // to zero; then the terms added in index order: the sums of the loop body by body, bit for bit
+  // (docs/performance-history.md, "Twenty-fifth session": the driver 0.985 of the time).
+  constexpr std::size_t run = 128;
+  double translational[run], rotational[run], gravity[run], kick[run];
+  const std::uint32_t* prescribed = prescribed_first;
+  ParticleSums s;
+  for (std::size_t first = block_first; first < block_end; first += run) {
+    const std::size_t count = std::min(run, block_end - first);
+    DEM_INDEPENDENT_ITERATIONS
+    for (std::size_t q = 0; q < count; ++q) {
+      const std::size_t k = first + q;
+      const double m = mass[k], v_x = velocity[3 * k], v_y = velocity[3 * k + 1], v_z = velocity[3 * k + 2];
+      const double w_x = spin[3 * k], w_y = spin[3 * k + 1], w_z = spin[3 * k + 2];
+      const double f_x = force[3 * k], f_y = force[3 * k + 1], f_z = force[3 * k + 2];
+      const double t_x = torque[3 * k], t_y = torque[3 * k + 1], t_z = torque[3 * k + 2];
+      translational[q] = 0.5 * m * (v_x * v_x + v_y * v_y + v_z * v_z);
+      rotational[q] = 0.5 * inertia[k] * (w_x * w_x + w_y * w_y + w_z * w_z);
+      gravity[q] = m * (gx * v_x + gy * v_y + gz * v_z);
+      const double per_mass = half_dt / m, per_inertia = half_dt / inertia[k];
+      const double dv_x = f_x * per_mass, dv_y = f_y * per_mass, dv_z = f_z * per_mass;
+      const double dw_x = t_x * per_inertia, dw_y = t_y * per_inertia, dw_z = t_z * per_inertia;
+      kick[q] = ((f_x - m * gx) * dv_x + (f_y - m * gy) * dv_y + (f_z - m * gz) * dv_z) +
+                (t_x * dw_x + t_y * dw_y + t_z * dw_z);
+      velocity_kick[3 * k] = float(dv_x), velocity_kick[3 * k + 1] = float(dv_y), velocity_kick[3 * k + 2] = float(dv_z);
+      spin_kick[3 * k] = float(dw_x), spin_kick[3 * k + 1] = float(dw_y), spin_kick[3 * k + 2] = float(dw_z);
     }
-    particle_sums_[b] = s;
-  };
-  // The block's prescribed balls: their velocities now, and the stirrer's power at the velocities
-  // the forces were evaluated with (Verlet: those now; Euler: those of the previous observation,
-  // by the index they had then; the last block takes any index past the store's end). Here, on
-  // the thread that summed their loads: read on one thread, with the driver's blade torques, they
-  // took about 2% of the two-thread driver's time (docs/performance-history.md, "Twentieth session").
-  auto block_stirrer_power = [&](std::size_t b, std::size_t from, std::size_t to) {
-    const std::size_t first = b * particles_per_block, last = std::min(p.size(), first + particles_per_block);
-    for (std::size_t m = from; m < to; ++m) {
-      const std::uint32_t k = prescribed_index_[m];
-      current_prescribed_[m] = {p.id[k], k, p.velocity_m_per_s[k], p.angular_velocity_rad_per_s[k]};
+    for (; prescribed < prescribed_end && *prescribed < first + count; ++prescribed) {
+      const std::size_t q = *prescribed - first;
+      translational[q] = rotational[q] = gravity[q] = kick[q] = 0.0;
+      std::fill_n(velocity_kick + 3 * *prescribed, 3, 0.0f);
+      std::fill_n(spin_kick + 3 * *prescribed, 3, 0.0f);
     }
-    double power = 0.0;
-    if (verlet) {
-      power = stirrer_power(current_prescribed_.data() + from, current_prescribed_.data() + to);
-    } else if (complete) {
-      const auto [kept_first, kept_last] = in_block(previous_prescribed_, first, last == p.size() ? ~std::size_t{0} : last);
-      power = stirrer_power(kept_first, kept_last);
+    for (std::size_t q = 0; q < count; ++q) {
+      s.translational_J += translational[q];
+      s.rotational_J += rotational[q];
+      s.gravity_W += gravity[q];
+      s.contact_kick_W += kick[q];
     }
-    particle_sums_[b].stirrer_W = power;
-  };
-  sim.for_each_particle_block_on_threads(particles_per_block, [&](std::size_t b) {
-    const auto [from, to] = prescribed_in_block(b);
-    block_sums(b, from, to);
-    block_stirrer_power(b, from, to);
-  });
-  double translational = 0.0, rotational = 0.0, gravity_power = 0.0, contact_kick_power = 0.0, stirrer_power_W = 0.0;
+  }
+  // Power the media receive from the stirrer: minus that of the contact loads on its balls, at
+  // the velocities the forces were evaluated with (the motions move the balls after the pass).
+  for (const std::uint32_t* k = prescribed_first; k < prescribed_end; ++k)
+    s.stirrer_W -= p.force_N[*k].dot(p.velocity_m_per_s[*k]) + p.torque_N_m[*k].dot(p.angular_velocity_rad_per_s[*k]);
+  particle_sums_[b] = s;
+}
+
+// The half kicks' terms of the dissipation powers, contact by contact (observe_group). Those of
+// the contact power are the loads' power on each body at its half kick, (F - m g) . dv + T . dw,
+// summed over the bodies (finish_block).
+void EnergyLedger::finish_group(const Simulation& /*sim*/, std::size_t group) {
+  const GroupPart& part = groups_[group];
+  ContactSums s = part.at_law_velocities;
+  for (std::size_t k = 0; k < part.kick_term_count; ++k) {
+    const KickTerm& t = part.kick_terms[k];
+    const Vec3 dv = (velocity_kick_m_per_s_[t.i] - velocity_kick_m_per_s_[t.j]).cast<double>();
+    const Vec3 lever_dw =
+        (double(t.lever_i_m) * spin_kick_rad_per_s_[t.i].cast<double>() + double(t.lever_j_m) * spin_kick_rad_per_s_[t.j].cast<double>());
+    const Vec3 n = t.normal.cast<double>(), u = t.tangent_m_per_s.cast<double>();
+    s.normal_damping_W -= t.normal_damping_N * dv.dot(n);
+    // lever_dw . (n x u) as scalars: Eigen's cross() went through the stack, and its reload
+    // stalled on the store forward (a quarter of this function's time).
+    const double spin_slip = lever_dw.x() * (n.y() * u.z() - n.z() * u.y()) +
+                             lever_dw.y() * (n.z() * u.x() - n.x() * u.z()) +
+                             lever_dw.z() * (n.x() * u.y() - n.y() * u.x());
+    const double slip = dv.dot(u) - spin_slip;
+    s.tangential_damping_W += t.tangential_damping_N_s_per_m * slip;
+    s.friction_W += t.friction_N_s_per_m * slip;
+  }
+  contact_sums_[group] = s;
+}
+
+std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& sim) {
+  require_pass_of_last_step(sim, pass_step_, groups_.size(), "EnergyLedger: the ledger did not see",
+                            "; add it to the simulation (Simulation::add_contact_observer) before the first step");
+  const bool verlet = sim.settings().integrator == Integrator::velocity_verlet;
+  const bool complete = verlet || have_previous_state_;
+  // The parts' sums in order: the same on any number of threads.
+  double translational = 0.0, rotational = 0.0, gravity_power = 0.0, contact_power = 0.0, stirrer_power = 0.0;
   for (const ParticleSums& s : particle_sums_) {
     translational += s.translational_J;
     rotational += s.rotational_J;
     gravity_power += s.gravity_W;
-    contact_kick_power += s.contact_kick_W;
-    stirrer_power_W += s.stirrer_W;
+    contact_power += s.contact_kick_W;
+    stirrer_power += s.stirrer_W;
   }
-
-  // The half kicks' terms of the dissipation powers, contact by contact (observe_group). Those of
-  // the contact power are the loads' power on each body at its half kick, (F - m g) . dv + T . dw,
-  // summed above over the bodies.
-  contact_sums_.assign(sim.contact_group_count(), ContactSums{});
-  sim.for_each_contact_group_on_threads([&](std::size_t group) {
-    const GroupPart& part = groups_[group];
-    ContactSums s = part.at_law_velocities;
-    for (std::size_t k = 0; k < part.kick_term_count; ++k) {
-      const KickTerm& t = part.kick_terms[k];
-      const Vec3 dv = (velocity_kick_m_per_s_[t.i] - velocity_kick_m_per_s_[t.j]).cast<double>();
-      const Vec3 lever_dw =
-          (double(t.lever_i_m) * spin_kick_rad_per_s_[t.i].cast<double>() + double(t.lever_j_m) * spin_kick_rad_per_s_[t.j].cast<double>());
-      const Vec3 n = t.normal.cast<double>(), u = t.tangent_m_per_s.cast<double>();
-      s.normal_damping_W -= t.normal_damping_N * dv.dot(n);
-      // lever_dw . (n x u) as scalars: Eigen's cross() went through the stack, and its reload
-      // stalled on the store forward (a quarter of this function's time).
-      const double spin_slip = lever_dw.x() * (n.y() * u.z() - n.z() * u.y()) +
-                               lever_dw.y() * (n.z() * u.x() - n.x() * u.z()) +
-                               lever_dw.z() * (n.x() * u.y() - n.y() * u.x());
-      const double slip = dv.dot(u) - spin_slip;
-      s.tangential_damping_W += t.tangential_damping_N_s_per_m * slip;
-      s.friction_W += t.friction_N_s_per_m * slip;
-    }
-    contact_sums_[group] = s;
-  });
-  double contact_power = contact_kick_power, normal_damping_power = 0.0, tangential_damping_power = 0.0, friction_power = 0.0;
+  double normal_damping_power = 0.0, tangential_damping_power = 0.0, friction_power = 0.0;
   for (const ContactSums& s : contact_sums_) {
     contact_power += s.contact_W;
     normal_damping_power += s.normal_damping_W;
@@ -242,7 +217,7 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   s.normal_damping_W = normal_damping_power;
   s.tangential_damping_W = tangential_damping_power;
   s.friction_W = friction_power;
-  s.stirrer_W = stirrer_power_W;
+  s.stirrer_W = stirrer_power;
   if (verlet) {
     s.translational_J = translational;
     s.rotational_J = rotational;
@@ -255,27 +230,16 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
   previous_translational_J_ = translational;
   previous_rotational_J_ = rotational;
   previous_gravity_W_ = gravity_power;
-  previous_prescribed_.swap(current_prescribed_);
   have_previous_state_ = true;
   if (!complete) return std::nullopt;
   return s;
 }
 
 std::size_t EnergyLedger::memory_bytes() const {
-  std::size_t bytes = heap_bytes(previous_prescribed_) + heap_bytes(current_prescribed_) + heap_bytes(prescribed_index_) +
-                      heap_bytes(particle_sums_) + heap_bytes(velocity_kick_m_per_s_) + heap_bytes(spin_kick_rad_per_s_) +
+  std::size_t bytes = heap_bytes(prescribed_index_) + heap_bytes(particle_sums_) + heap_bytes(velocity_kick_m_per_s_) + heap_bytes(spin_kick_rad_per_s_) +
                       heap_bytes(groups_) + heap_bytes(contact_sums_);
   for (const GroupPart& part : groups_) bytes += heap_bytes(part.kick_terms);
   return bytes;
-}
-
-void EnergyLedger::start_pass(const Simulation& sim, std::size_t groups) {
-  pass_step_ = sim.step_count();
-  groups_.resize(groups);
-  for (GroupPart& part : groups_) {
-    part.at_law_velocities = ContactSums{};
-    part.kick_term_count = 0;
-  }
 }
 
 // The law reports its dissipation at the velocities it was evaluated with; the scheme moves the

@@ -648,7 +648,11 @@ void Simulation::compute_forces(ThenMove then) {
   }
   item_totals_.assign(items_.size(), ContactTotals{});
   item_thread_.assign(items_.size(), 0);
-  for (ContactPassObserver* o : contact_observers_) o->start_pass(*this, items_.size() * interactions);
+  finishing_observers_.clear();
+  for (ContactPassObserver* o : contact_observers_) {
+    o->start_pass(*this, items_.size() * interactions);
+    if (o->finishes_in_pass()) finishing_observers_.push_back(o);
+  }
   choose_sum_grids();
   for (ForceShare& share : shares_) {
     share.largest_force_N = share.largest_torque_N_m = 0.0;
@@ -721,6 +725,19 @@ void Simulation::compute_forces(ThenMove then) {
     // (the single's implied barrier publishes `failed`)
     if (failed) return;
     for (std::size_t z = 0; z < late_zones_.size(); ++z) sum_late_zone(then, z, t, state);
+    if (finishing_observers_.empty()) return;
+    // The observers' finish (ContactPassObserver::finish_block, finish_group), once every body
+    // has moved.
+#pragma omp barrier
+    particle_blocks_of_thread(t, team, observer_block_particles, [&](std::size_t b) {
+      for (ContactPassObserver* o : finishing_observers_) o->finish_block(*this, b);
+    });
+#pragma omp single
+    list_items_by_thread(team);
+    // (the single's implied barrier: every block is done)
+    contact_groups_of_thread(t, [&](std::size_t group) {
+      for (ContactPassObserver* o : finishing_observers_) o->finish_group(*this, group);
+    });
   };
   // One thread: no parallel region at all (starting one costs a team allocation per step).
   if (threads == 1) {
@@ -732,7 +749,7 @@ void Simulation::compute_forces(ThenMove then) {
     account_waits(std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count());
   }
   if (timed) update_share_speeds();
-  list_items_by_thread(threads);
+  if (finishing_observers_.empty() || failed) list_items_by_thread(threads);
   follow_largest_loads();
   if (failed)  // the buffers must be zero for the next step
     for (ForceShare& share : shares_) {
@@ -1180,7 +1197,7 @@ std::size_t Simulation::memory_bytes() const {
                       heap_bytes(early_run_) + heap_bytes(plan_runs_) + heap_bytes(late_zones_) + heap_bytes(late_claims_) +
                       heap_bytes(contested_) + heap_bytes(contested_claims_) + heap_bytes(item_thread_) +
                       heap_bytes(items_by_thread_) + heap_bytes(thread_items_start_) +
-                      heap_bytes(thread_waits_.barrier_wait_s);
+                      heap_bytes(thread_waits_.barrier_wait_s) + heap_bytes(finishing_observers_);
   for (const ForceShare& s : shares_) bytes += heap_bytes(s.force_N) + heap_bytes(s.torque_N_m);
   for (const Group& g : groups_) bytes += g.memory_bytes();
   for (const ThreadState& s : thread_state_) {

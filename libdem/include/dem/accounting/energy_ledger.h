@@ -66,10 +66,14 @@ class EnergyLedger final : public ContactPassObserver {
   /// or when the ledger did not see the step's force pass (it was not added to the simulation).
   void observe(const Simulation& sim);
 
-  /// The force pass's part (ContactPassObserver): each group's powers at the law's velocities,
-  /// and what observe() needs of each contact for the half kicks' terms.
+  /// The force pass's part (ContactPassObserver): each group's powers at the law's velocities
+  /// and what the half kicks' terms need of each contact; at the pass's end (finish_block,
+  /// finish_group) the sums over the bodies and the half kicks' terms, which observe() adds up.
   void start_pass(const Simulation& sim, std::size_t groups) override;
   void observe_group(const Simulation& sim, const ObservedContactGroup& group) override;
+  bool finishes_in_pass() const override { return true; }
+  void finish_block(const Simulation& sim, std::size_t block) override;
+  void finish_group(const Simulation& sim, std::size_t group) override;
   /// Heap bytes of its buffers: the kick terms (52 B per contact), the half kicks (24 B per body)
   /// and the per-group sums.
   std::size_t memory_bytes() const;
@@ -91,12 +95,6 @@ class EnergyLedger final : public ContactPassObserver {
     double stirrer_W = 0.0, gravity_W = 0.0, contact_W = 0.0;
     double normal_damping_W = 0.0, tangential_damping_W = 0.0, friction_W = 0.0;
   };
-  /// Velocity of a prescribed ball, kept for the Euler schemes' force time (one step back).
-  struct PrescribedVelocity {
-    ParticleId id;
-    std::uint32_t index;
-    Vec3 velocity_m_per_s, angular_velocity_rad_per_s;
-  };
   /// Running integrals of the powers, and the state they belong to.
   struct Mark {
     Sample sample;
@@ -105,7 +103,8 @@ class EnergyLedger final : public ContactPassObserver {
     double peak_J = 0.0;
   };
 
-  /// A sample's sums over one block of particles, and over one group of contacts (take_sample).
+  /// A sample's sums over one block of particles (finish_block), and over one group of contacts
+  /// (finish_group).
   struct ParticleSums {
     double translational_J = 0.0, rotational_J = 0.0, gravity_W = 0.0;
     double contact_kick_W = 0.0;  ///< power of the contact loads at the half kicks
@@ -138,20 +137,19 @@ class EnergyLedger final : public ContactPassObserver {
   EnergyBalance balance_since(const Mark& start, double peak_J) const;
 
   std::optional<std::uint64_t> last_step_;
-  // State after the previous step (KE, gravity power, prescribed velocities): for the Euler
-  // schemes the forces of the next step are evaluated on exactly that state.
+  // State after the previous step (KE, gravity power): for the Euler schemes the forces of the
+  // next step are evaluated on exactly that state.
   bool have_previous_state_ = false;
   double previous_translational_J_ = 0.0, previous_rotational_J_ = 0.0, previous_gravity_W_ = 0.0;
-  std::vector<PrescribedVelocity> previous_prescribed_, current_prescribed_;
   // The store's prescribed balls by index, and the layout (ParticleStore::layout_version()) they
   // were found in.
   std::vector<std::uint32_t> prescribed_index_;
   std::uint64_t prescribed_layout_ = ~std::uint64_t{0};
-  std::vector<ParticleSums> particle_sums_;  ///< scratch of take_sample, by block
-  /// Scratch of take_sample: each body's half kicks, and a last one of zero (KickTerm::j).
+  std::vector<ParticleSums> particle_sums_;  ///< by block, of the last pass (finish_block)
+  /// Each body's half kicks at the last pass's end, and a last one of zero (KickTerm::j).
   std::vector<Eigen::Vector3f> velocity_kick_m_per_s_, spin_kick_rad_per_s_;
   std::vector<GroupPart> groups_;            ///< by contact group of the last force pass
-  std::vector<ContactSums> contact_sums_;    ///< scratch of take_sample, by contact group
+  std::vector<ContactSums> contact_sums_;    ///< by contact group, of the last pass (finish_group)
   std::optional<std::uint64_t> pass_step_;   ///< step_count() during the last force pass seen
 
   std::optional<Mark> first_, interval_;

@@ -35,6 +35,20 @@ class ContactPassObserver {
   /// only what belongs to group.index. The particle store is read-only meanwhile; forces and
   /// torques are being summed.
   virtual void observe_group(const Simulation& sim, const ObservedContactGroup& group) = 0;
+
+  /// Whether the observer finishes its work in the pass (finish_block, finish_group). Asked once
+  /// per pass; a pass with no such observer runs no extra stage.
+  virtual bool finishes_in_pass() const { return false; }
+  /// After the pass has summed every load and moved every body, still on its threads (no parallel
+  /// region of the observer's own, whose start and join cost 3-6 us each on two threads, and the
+  /// bodies still in the cache of the core that moved them): finish_block(sim, b) for every block
+  /// b of Simulation::observer_block_particles particles, as Simulation::for_each_particle_block_on_threads
+  /// hands them out; then, once every block is done, finish_group(sim, g) for every contact
+  /// group, as Simulation::for_each_contact_group_on_threads does. Each may write only what
+  /// belongs to its block or group, and must not throw (it runs in the pass's parallel region);
+  /// the store is read-only meanwhile. Not called for a pass that failed (the step throws).
+  virtual void finish_block(const Simulation& /*sim*/, std::size_t /*block*/) {}
+  virtual void finish_group(const Simulation& /*sim*/, std::size_t /*group*/) {}
 };
 
 /// For an observer's after-step read: throws SimulationError "<missed> the force pass of step

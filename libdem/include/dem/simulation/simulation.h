@@ -160,19 +160,14 @@ class Simulation {
   void for_each_particle_block_on_threads(std::size_t block, Part&& part) const {
     const std::size_t n = particles_.size(), blocks = (n + block - 1) / block;
     const int threads = threads_used_;
-    const int shares = static_cast<int>(region_start_.size()) - 1;
-    if (threads <= 1 || blocks <= 1 || shares < threads || region_start_.back() != n) {
+    if (threads <= 1 || blocks <= 1) {
       for (std::size_t b = 0; b < blocks; ++b) part(b);
       return;
     }
-    auto run = [&](int t) {
-      for (int s = t; s < shares; s += threads)
-        for (std::size_t b = (region_start_[s] + block - 1) / block; b * block < region_start_[s + 1]; ++b) part(b);
-    };
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
 #endif
-    for (int t = 0; t < threads; ++t) run(t);
+    for (int t = 0; t < threads; ++t) particle_blocks_of_thread(t, threads, block, part);
   }
   /// Calls part(group) once for every group, on the last force pass's threads (OpenMP), each
   /// group on the thread that evaluated its contacts, whose core still holds much of them:
@@ -184,7 +179,6 @@ class Simulation {
   /// 1.3 times with them handed out in turn; docs/performance-history.md, "Fourteenth session".)
   template <class Part>
   void for_each_contact_group_on_threads(Part&& part) const {
-    const std::size_t interactions = interactions_.size();
     const int slots = contact_group_slots();
     auto call = [&](std::size_t group, int slot) {
       if constexpr (std::is_invocable_v<Part&, std::size_t, int>) part(group, slot);
@@ -194,14 +188,10 @@ class Simulation {
       for (std::size_t g = 0; g < contact_group_count(); ++g) call(g, 0);
       return;
     }
-    auto run = [&](int t) {
-      for (std::size_t k = thread_items_start_[t]; k < thread_items_start_[t + 1]; ++k)
-        for (std::size_t g = 0; g < interactions; ++g) call(group_index(items_by_thread_[k], static_cast<int>(g)), t);
-    };
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static, 1) num_threads(slots)
 #endif
-    for (int t = 0; t < slots; ++t) run(t);
+    for (int t = 0; t < slots; ++t) contact_groups_of_thread(t, [&](std::size_t group) { call(group, t); });
   }
   /// The slots of for_each_contact_group_on_threads: the last force pass's threads (at least 1).
   int contact_group_slots() const { return std::max(1, static_cast<int>(thread_items_start_.size()) - 1); }
@@ -230,7 +220,7 @@ class Simulation {
 
   /// How the force passes run on several threads spent their time, summed since construction.
   struct ThreadWaits {
-    double force_pass_s = 0.0;  ///< wall time of those passes
+    double force_pass_s = 0.0;  ///< wall time of those passes, the observers' finish (ContactPassObserver) in it
     /// By thread: how long it waited at the pass's barrier for the slowest thread (the time it
     /// took for its items and early sums less the slowest thread's). A large share of
     /// force_pass_s says the cores run at different speeds, or the split's estimate is off;
@@ -372,6 +362,26 @@ class Simulation {
   void evaluate_item(std::size_t item, ForceShare& share, ThreadState& state);
   /// items_by_thread_ and thread_items_start_ from item_thread_ (for_each_contact_group_on_threads).
   void list_items_by_thread(int threads);
+  /// The blocks of `block` particles that thread t of `team` takes (for_each_particle_block_on_threads,
+  /// the pass's finish stage): those whose first particle lies in a region it moved (shares t,
+  /// t + team, ...), or every team-th block when the last pass's regions do not cover the store.
+  template <class Part>
+  void particle_blocks_of_thread(int t, int team, std::size_t block, Part&& part) const {
+    const std::size_t n = particles_.size(), blocks = (n + block - 1) / block;
+    const int shares = static_cast<int>(region_start_.size()) - 1;
+    if (shares < team || region_start_.back() != n) {
+      for (std::size_t b = t; b < blocks; b += team) part(b);
+      return;
+    }
+    for (int s = t; s < shares; s += team)
+      for (std::size_t b = (region_start_[s] + block - 1) / block; b * block < region_start_[s + 1]; ++b) part(b);
+  }
+  /// The contact groups of the items thread t evaluated (list_items_by_thread).
+  template <class Part>
+  void contact_groups_of_thread(int t, Part&& part) const {
+    for (std::size_t k = thread_items_start_[t]; k < thread_items_start_[t + 1]; ++k)
+      for (std::size_t g = 0; g < interactions_.size(); ++g) part(group_index(items_by_thread_[k], static_cast<int>(g)));
+  }
   void require_contact_records() const;
   /// Adds the forces and torques of a group's evaluated contacts to a share's buffer (or, for
   /// its direct particles, to the store).
@@ -395,6 +405,7 @@ class Simulation {
   std::vector<std::unique_ptr<Wall>> walls_;
   std::vector<std::unique_ptr<PrescribedMotion>> motions_;
   std::vector<ContactPassObserver*> contact_observers_;
+  std::vector<ContactPassObserver*> finishing_observers_;  ///< this pass's with finishes_in_pass()
   std::unique_ptr<NeighbourList> neighbours_;
   std::vector<Group> groups_;
   std::vector<ForceShare> shares_;
