@@ -244,7 +244,7 @@ std::size_t EnergyLedger::memory_bytes() const {
 
 // The law reports its dissipation at the velocities it was evaluated with; the scheme moves the
 // bodies with v_rel = v_law + (dv_i - dv_j) - (lever_i dw_i + lever_j dw_j) x n, the half kicks
-// of take_sample added. A dissipative force is along its own velocity (a dashpot) or against the
+// of finish_block added. A dissipative force is along its own velocity (a dashpot) or against the
 // slip (Coulomb), so its power at v_rel is the law's power scaled by the projection of v_rel on
 // the law's velocity: the dissipation the scheme applies, to the order of the contact work.
 // (Reference mill, 10 ms, closure error in % of the stirrer work: with the law's velocities 7.3
