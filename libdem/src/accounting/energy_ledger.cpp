@@ -121,7 +121,7 @@ void EnergyLedger::finish_block(const Simulation& sim, std::size_t b) {
   constexpr std::size_t run = 128;
   double translational[run], rotational[run], gravity[run], kick[run];
   const std::uint32_t* prescribed = prescribed_first;
-  ParticleSums s;
+  ParticleSums s;  // in locals: in particle_sums_ every kick stored made the next body reload them (aliasing)
   for (std::size_t first = block_first; first < block_end; first += run) {
     const std::size_t count = std::min(run, block_end - first);
     DEM_INDEPENDENT_ITERATIONS
@@ -156,7 +156,10 @@ void EnergyLedger::finish_block(const Simulation& sim, std::size_t b) {
     }
   }
   // Power the media receive from the stirrer: minus that of the contact loads on its balls, at
-  // the velocities the forces were evaluated with (the motions move the balls after the pass).
+  // the velocities the forces were evaluated with, which are the pass's (velocity Verlet moves
+  // the blades before the pass, the Euler schemes after it). Here, on the thread that summed
+  // their loads: read on one thread, with the driver's blade torques, they took about 2% of the
+  // two-thread driver's time (docs/performance-history.md, "Twentieth session").
   for (const std::uint32_t* k = prescribed_first; k < prescribed_end; ++k)
     s.stirrer_W -= p.force_N[*k].dot(p.velocity_m_per_s[*k]) + p.torque_N_m[*k].dot(p.angular_velocity_rad_per_s[*k]);
   particle_sums_[b] = s;
@@ -236,8 +239,8 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
 }
 
 std::size_t EnergyLedger::memory_bytes() const {
-  std::size_t bytes = heap_bytes(prescribed_index_) + heap_bytes(particle_sums_) + heap_bytes(velocity_kick_m_per_s_) + heap_bytes(spin_kick_rad_per_s_) +
-                      heap_bytes(groups_) + heap_bytes(contact_sums_);
+  std::size_t bytes = heap_bytes(prescribed_index_) + heap_bytes(particle_sums_) + heap_bytes(velocity_kick_m_per_s_) +
+                      heap_bytes(spin_kick_rad_per_s_) + heap_bytes(groups_) + heap_bytes(contact_sums_);
   for (const GroupPart& part : groups_) bytes += heap_bytes(part.kick_terms);
   return bytes;
 }
