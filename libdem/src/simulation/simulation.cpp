@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -665,6 +666,8 @@ void Simulation::compute_forces(ThenMove then) {
     return s.error || s.missing_pair != ~std::size_t{0} || s.missing_wall_particle != ~std::size_t{0};
   };
   const bool timed = settings_.balance_threads_by_time && threads == shares;
+  // When the observers' finish began: the waits are accounted against the pass without it.
+  std::optional<std::chrono::steady_clock::time_point> finish_start;
   auto pass = [&](int t, int team) {
     ThreadState& state = thread_state_[t];
     const auto items_start = std::chrono::steady_clock::now();
@@ -729,6 +732,7 @@ void Simulation::compute_forces(ThenMove then) {
     // The observers' finish (ContactPassObserver::finish_block, finish_group), once every body
     // has moved.
 #pragma omp barrier
+    if (t == 0) finish_start = std::chrono::steady_clock::now();
     particle_blocks_of_thread(t, team, observer_block_particles, [&](std::size_t b) {
       for (ContactPassObserver* o : finishing_observers_) o->finish_block(*this, b);
     });
@@ -746,7 +750,7 @@ void Simulation::compute_forces(ThenMove then) {
     const auto pass_start = std::chrono::steady_clock::now();
 #pragma omp parallel num_threads(threads)
     pass(thread_index(), team_size());
-    account_waits(std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count());
+    account_waits(std::chrono::duration<double>(finish_start.value_or(std::chrono::steady_clock::now()) - pass_start).count());
   }
   if (timed) update_share_speeds();
   if (finishing_observers_.empty() || failed) list_items_by_thread(threads);

@@ -220,7 +220,7 @@ class Simulation {
 
   /// How the force passes run on several threads spent their time, summed since construction.
   struct ThreadWaits {
-    double force_pass_s = 0.0;  ///< wall time of those passes, the observers' finish (ContactPassObserver) in it
+    double force_pass_s = 0.0;  ///< wall time of those passes, up to the observers' finish (ContactPassObserver)
     /// By thread: how long it waited at the pass's barrier for the slowest thread (the time it
     /// took for its items and early sums less the slowest thread's). A large share of
     /// force_pass_s says the cores run at different speeds, or the split's estimate is off;
