@@ -1,5 +1,6 @@
 #include "dem/io/vtk_snapshots.h"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -31,24 +32,41 @@ void write_file_whole(const std::filesystem::path& path, const fmt::memory_buffe
   if (ec) throw InputError(fmt::format("cannot rename '{}' to '{}': {}", temporary.string(), path.string(), ec.message()));
 }
 
-template <class Value>
+// Each value formatted straight into the buffer by a format compiled once (FMT_COMPILE), with no
+// string per vector: a frame of the reference mill's 17,060 balls took 17 ms instead of 22 ms
+// (docs/performance-history.md, "Twenty-seventh session").
+template <class WriteValue>
 void data_array(fmt::memory_buffer& out, const char* type, const char* name, int components,
-                const std::vector<std::uint32_t>& order, Value value) {
+                const std::vector<std::uint32_t>& order, WriteValue write_value) {
   auto o = std::back_inserter(out);
   fmt::format_to(o, "        <DataArray type=\"{}\"{}{} format=\"ascii\">\n", type,
                  name ? fmt::format(" Name=\"{}\"", name) : "",
                  components > 1 ? fmt::format(" NumberOfComponents=\"{}\"", components) : "");
-  for (const std::uint32_t i : order) fmt::format_to(o, "{}\n", value(i));
+  for (const std::uint32_t i : order) write_value(o, i);
   fmt::format_to(o, "        </DataArray>\n");
 }
 
-std::string vec3_text(const Vec3& v) { return fmt::format("{} {} {}", v.x(), v.y(), v.z()); }
+template <class Scalar>
+auto scalar_of(Scalar scalar) {
+  return [scalar](auto o, std::uint32_t i) { fmt::format_to(o, FMT_COMPILE("{}\n"), scalar(i)); };
+}
+
+auto vec3_of(const std::vector<Vec3>& values) {
+  return [&values](auto o, std::uint32_t i) {
+    const Vec3& v = values[i];
+    fmt::format_to(o, FMT_COMPILE("{} {} {}\n"), v.x(), v.y(), v.z());
+  };
+}
 }  // namespace
 
 void write_vtp(const std::filesystem::path& path, const ParticleStore& p, double time_s) {
   const std::vector<std::uint32_t> order = indices_by_id(p, false);
   const std::size_t n = order.size();
   fmt::memory_buffer out;
+  // Room for a frame of short numbers (about 110 B per ball in the mill's first frames), so that
+  // the buffer does not grow by doubling from 500 B, each time into fresh pages: 5 ms a frame
+  // instead of 17 ms.
+  out.reserve(128 * n + 2048);
   auto o = std::back_inserter(out);
   fmt::format_to(o,
                  "<?xml version=\"1.0\"?>\n"
@@ -61,22 +79,21 @@ void write_vtp(const std::filesystem::path& path, const ParticleStore& p, double
                  "NumberOfPolys=\"0\">\n"
                  "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n",
                  time_s, n, n);
-  data_array(out, "Float64", "radius", 1, order, [&](std::uint32_t i) { return p.radius_m[i]; });
-  data_array(out, "Float64", "velocity", 3, order, [&](std::uint32_t i) { return vec3_text(p.velocity_m_per_s[i]); });
-  data_array(out, "Float64", "angular_velocity", 3, order,
-             [&](std::uint32_t i) { return vec3_text(p.angular_velocity_rad_per_s[i]); });
-  data_array(out, "Int64", "id", 1, order, [&](std::uint32_t i) { return p.id[i]; });
-  data_array(out, "Int32", "material", 1, order, [&](std::uint32_t i) { return p.material[i]; });
+  data_array(out, "Float64", "radius", 1, order, scalar_of([&](std::uint32_t i) { return p.radius_m[i]; }));
+  data_array(out, "Float64", "velocity", 3, order, vec3_of(p.velocity_m_per_s));
+  data_array(out, "Float64", "angular_velocity", 3, order, vec3_of(p.angular_velocity_rad_per_s));
+  data_array(out, "Int64", "id", 1, order, scalar_of([&](std::uint32_t i) { return p.id[i]; }));
+  data_array(out, "Int32", "material", 1, order, scalar_of([&](std::uint32_t i) { return p.material[i]; }));
   data_array(out, "UInt8", "prescribed", 1, order,
-             [&](std::uint32_t i) { return p.motion[i] == Motion::prescribed ? 1 : 0; });
+             scalar_of([&](std::uint32_t i) { return p.motion[i] == Motion::prescribed ? 1 : 0; }));
   fmt::format_to(o, "      </PointData>\n      <Points>\n");
-  data_array(out, "Float64", nullptr, 3, order, [&](std::uint32_t i) { return vec3_text(p.position_m[i]); });
+  data_array(out, "Float64", nullptr, 3, order, vec3_of(p.position_m));
   // One vertex cell per point, so that ParaView's Points and Surface representations show them.
   fmt::format_to(o, "      </Points>\n      <Verts>\n");
   fmt::format_to(o, "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
-  for (std::size_t k = 0; k < n; ++k) fmt::format_to(o, "{}\n", k);
+  for (std::size_t k = 0; k < n; ++k) fmt::format_to(o, FMT_COMPILE("{}\n"), k);
   fmt::format_to(o, "        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
-  for (std::size_t k = 1; k <= n; ++k) fmt::format_to(o, "{}\n", k);
+  for (std::size_t k = 1; k <= n; ++k) fmt::format_to(o, FMT_COMPILE("{}\n"), k);
   fmt::format_to(o,
                  "        </DataArray>\n"
                  "      </Verts>\n"
