@@ -33,8 +33,7 @@ void write_file_whole(const std::filesystem::path& path, const fmt::memory_buffe
 }
 
 // Each value formatted straight into the buffer by a format compiled once (FMT_COMPILE), with no
-// string per vector: a frame of the reference mill's 17,060 balls took 17 ms instead of 22 ms
-// (docs/performance-history.md, "Twenty-seventh session").
+// string per vector (docs/performance-history.md, "Twenty-seventh session").
 template <class WriteValue>
 void data_array(fmt::memory_buffer& out, const char* type, const char* name, int components,
                 const std::vector<std::uint32_t>& order, WriteValue write_value) {
@@ -63,10 +62,10 @@ void write_vtp(const std::filesystem::path& path, const ParticleStore& p, double
   const std::vector<std::uint32_t> order = indices_by_id(p, false);
   const std::size_t n = order.size();
   fmt::memory_buffer out;
-  // Room for a frame of short numbers (about 110 B per ball in the mill's first frames), so that
-  // the buffer does not grow by doubling from 500 B, each time into fresh pages: 5 ms a frame
-  // instead of 17 ms.
-  out.reserve(128 * n + 2048);
+  // Room for a whole frame (about 110 B per ball in the mill's first frames, 206 B in its dense
+  // bed), so that the buffer does not grow by doubling from 500 B, each time into fresh pages: a
+  // frame of the dense bed took 10 ms instead of 32 ms (with room for 128 B per ball, still 32).
+  out.reserve(256 * n + 2048);
   auto o = std::back_inserter(out);
   fmt::format_to(o,
                  "<?xml version=\"1.0\"?>\n"
