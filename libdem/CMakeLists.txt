@@ -18,6 +18,8 @@ target_compile_options(dem_core PRIVATE -Wall -Wextra)
 # whose result is discarded (libdem never enables FP traps): both let the contact law's loop
 # vectorise, with the same correctly rounded results.
 target_compile_options(dem_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math>)
+# `#pragma omp simd` (sums in SIMD lanes) with or without the OpenMP runtime.
+target_compile_options(dem_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd>)
 if(DEM_NATIVE_ARCH)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native DEM_COMPILER_HAS_MARCH_NATIVE)

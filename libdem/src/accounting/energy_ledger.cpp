@@ -77,7 +77,7 @@ void EnergyLedger::start_pass(const Simulation& sim, std::size_t groups) {
   groups_.resize(groups);
   for (GroupPart& part : groups_) {
     part.at_law_velocities = ContactSums{};
-    part.kick_term_count = 0;
+    part.count = 0;
   }
   // The prescribed balls are looked for again only when the store's layout changes (a reorder
   // or an added ball): a scan of every ball's motion took a tenth of the sample's time.
@@ -170,23 +170,39 @@ void EnergyLedger::finish_block(const Simulation& sim, std::size_t b) {
 // summed over the bodies (finish_block).
 void EnergyLedger::finish_group(const Simulation& /*sim*/, std::size_t group) {
   const GroupPart& part = groups_[group];
-  ContactSums s = part.at_law_velocities;
-  for (std::size_t k = 0; k < part.kick_term_count; ++k) {
-    const KickTerm& t = part.kick_terms[k];
-    const Vec3 dv = (velocity_kick_m_per_s_[t.i] - velocity_kick_m_per_s_[t.j]).cast<double>();
-    const Vec3 lever_dw =
-        (double(t.lever_i_m) * spin_kick_rad_per_s_[t.i].cast<double>() + double(t.lever_j_m) * spin_kick_rad_per_s_[t.j].cast<double>());
-    const Vec3 n = t.normal.cast<double>(), u = t.tangent_m_per_s.cast<double>();
-    s.normal_damping_W -= t.normal_damping_N * dv.dot(n);
-    // lever_dw . (n x u) as scalars: Eigen's cross() went through the stack, and its reload
-    // stalled on the store forward (a quarter of this function's time).
-    const double spin_slip = lever_dw.x() * (n.y() * u.z() - n.z() * u.y()) +
-                             lever_dw.y() * (n.z() * u.x() - n.x() * u.z()) +
-                             lever_dw.z() * (n.x() * u.y() - n.y() * u.x());
-    const double slip = dv.dot(u) - spin_slip;
-    s.tangential_damping_W += t.tangential_damping_N_s_per_m * slip;
-    s.friction_W += t.friction_N_s_per_m * slip;
+  const std::uint32_t *const body_i = part.bodies.data(), *const body_j = body_i + part.room;
+  const float *const lever_i = part.column(lever_i_m), *const lever_j = part.column(lever_j_m);
+  const float *const nx = part.column(normal_x), *const ny = part.column(normal_y), *const nz = part.column(normal_z);
+  const float *const ux = part.column(tangent_x_m_per_s), *const uy = part.column(tangent_y_m_per_s),
+              *const uz = part.column(tangent_z_m_per_s);
+  const float *const normal_coefficient = part.column(normal_damping_N),
+              *const tangential_coefficient = part.column(tangential_damping_N_s_per_m),
+              *const friction_coefficient = part.column(friction_N_s_per_m);
+  const float *const dv = velocity_kick_m_per_s_.data()->data(), *const dw = spin_kick_rad_per_s_.data()->data();
+  // Summed in SIMD lanes: the same on any number of threads (a group's terms are fixed), though
+  // not across builds of other vector widths.
+  double normal = 0.0, tangential = 0.0, friction = 0.0;
+#pragma omp simd reduction(+ : normal, tangential, friction)
+  for (std::size_t k = 0; k < part.count; ++k) {
+    const std::size_t i = 3 * std::size_t{body_i[k]}, j = 3 * std::size_t{body_j[k]};
+    const double dv_x = double(dv[i] - dv[j]), dv_y = double(dv[i + 1] - dv[j + 1]), dv_z = double(dv[i + 2] - dv[j + 2]);
+    const double l_i = lever_i[k], l_j = lever_j[k];
+    const double lever_dw_x = l_i * double(dw[i]) + l_j * double(dw[j]);
+    const double lever_dw_y = l_i * double(dw[i + 1]) + l_j * double(dw[j + 1]);
+    const double lever_dw_z = l_i * double(dw[i + 2]) + l_j * double(dw[j + 2]);
+    const double n_x = nx[k], n_y = ny[k], n_z = nz[k], u_x = ux[k], u_y = uy[k], u_z = uz[k];
+    normal -= normal_coefficient[k] * (dv_x * n_x + dv_y * n_y + dv_z * n_z);
+    // lever_dw . (n x u)
+    const double spin_slip = lever_dw_x * (n_y * u_z - n_z * u_y) + lever_dw_y * (n_z * u_x - n_x * u_z) +
+                             lever_dw_z * (n_x * u_y - n_y * u_x);
+    const double slip = dv_x * u_x + dv_y * u_y + dv_z * u_z - spin_slip;
+    tangential += tangential_coefficient[k] * slip;
+    friction += friction_coefficient[k] * slip;
   }
+  ContactSums s = part.at_law_velocities;
+  s.normal_damping_W += normal;
+  s.tangential_damping_W += tangential;
+  s.friction_W += friction;
   contact_sums_[group] = s;
 }
 
@@ -241,7 +257,7 @@ std::optional<EnergyLedger::Sample> EnergyLedger::take_sample(const Simulation& 
 std::size_t EnergyLedger::memory_bytes() const {
   std::size_t bytes = heap_bytes(prescribed_index_) + heap_bytes(particle_sums_) + heap_bytes(velocity_kick_m_per_s_) +
                       heap_bytes(spin_kick_rad_per_s_) + heap_bytes(groups_) + heap_bytes(contact_sums_);
-  for (const GroupPart& part : groups_) bytes += heap_bytes(part.kick_terms);
+  for (const GroupPart& part : groups_) bytes += heap_bytes(part.bodies) + heap_bytes(part.terms);
   return bytes;
 }
 
@@ -270,19 +286,29 @@ void EnergyLedger::observe_group(const Simulation& sim, const ObservedContactGro
   const auto no_kick = static_cast<std::uint32_t>(sim.particles().size());
   GroupPart& part = groups_[group.index];
   // Room for this pass's contacts, and not over 1.25 times more: a group's contacts move to
-  // others at the rebuilds, and a vector grown by doubling kept twice the terms (the reference
+  // others at the rebuilds, and a buffer grown by doubling kept twice the terms (the reference
   // mill's driver held 2.1 MB of room for 1.0 MB of terms).
-  fit_room_with_headroom(part.kick_terms, group.size);
-  if (part.kick_terms.size() < group.size) part.kick_terms.resize(group.size);
-  KickTerm* terms = part.kick_terms.data();
-  std::size_t kept = 0;
+  if (needs_refit(part.room, group.size)) {
+    part.room = group.size + group.size / 16;
+    std::vector<std::uint32_t>(2 * part.room).swap(part.bodies);
+    std::vector<float>(kick_columns * part.room).swap(part.terms);
+  }
+  part.count = group.size;
+  std::uint32_t *const body_i = part.bodies.data(), *const body_j = body_i + part.room;
+  float *const lever_i = part.column(lever_i_m), *const lever_j = part.column(lever_j_m);
+  float *const n_out_x = part.column(normal_x), *const n_out_y = part.column(normal_y),
+              *const n_out_z = part.column(normal_z);
+  float *const u_out_x = part.column(tangent_x_m_per_s), *const u_out_y = part.column(tangent_y_m_per_s),
+              *const u_out_z = part.column(tangent_z_m_per_s);
+  float *const normal_coefficient = part.column(normal_damping_N),
+              *const tangential_coefficient = part.column(tangential_damping_N_s_per_m),
+              *const friction_coefficient = part.column(friction_N_s_per_m);
   ContactSums s;  // in locals: in the group's part, every term stored made the next contact reload them
-  // By runs of contacts: first the powers and coefficients in plain doubles over the columns,
-  // with selects, not branches, for a zero rate or slip, so that the compiler vectorises the
-  // loop, divisions and all; then the powers added in contact order and the terms packed.
+  // By runs of contacts: first the powers and the terms in plain doubles over the columns, with
+  // selects, not branches, for a zero rate or slip, so that the compiler vectorises the loop,
+  // divisions and all; then the powers added in contact order, and the bodies and levers copied.
   constexpr std::size_t run = 128;
   double contact_power[run], normal_power[run], tangential_power[run], friction_power[run];
-  double normal_coefficient[run], tangential_coefficient[run], friction_coefficient[run], ux[run], uy[run], uz[run];
   for (std::size_t first = 0; first < group.size; first += run) {
     const std::size_t count = std::min(run, group.size - first);
     DEM_INDEPENDENT_ITERATIONS
@@ -293,39 +319,31 @@ void EnergyLedger::observe_group(const Simulation& sim, const ObservedContactGro
       contact_power[q] = (fn[k] * n_x + fx[k]) * law_x + (fn[k] * n_y + fy[k]) * law_y + (fn[k] * n_z + fz[k]) * law_z;
       const bool approaching_or_parting = r != 0.0;
       const double c_n = approaching_or_parting ? normal_damping[k] / (approaching_or_parting ? r : 1.0) : 0.0;
-      normal_coefficient[q] = c_n;
       normal_power[q] = -c_n * (law_x * n_x + law_y * n_y + law_z * n_z);
       const double v_t2 = t_x * t_x + t_y * t_y + t_z * t_z;
       const bool slipping = v_t2 > 0.0;
       const double per_v_t2 = slipping ? 1.0 / (slipping ? v_t2 : 1.0) : 0.0;
       const double t_n = t_x * n_x + t_y * n_y + t_z * n_z;
       const double u_x = t_x - t_n * n_x, u_y = t_y - t_n * n_y, u_z = t_z - t_n * n_z;
-      ux[q] = u_x;
-      uy[q] = u_y;
-      uz[q] = u_z;
       const double along = law_x * u_x + law_y * u_y + law_z * u_z;
       const double c_t = tangential_damping[k] * per_v_t2, c_f = friction[k] * per_v_t2;
-      tangential_coefficient[q] = c_t;
-      friction_coefficient[q] = c_f;
       tangential_power[q] = c_t * along;
       friction_power[q] = c_f * along;
+      n_out_x[k] = float(n_x), n_out_y[k] = float(n_y), n_out_z[k] = float(n_z);
+      u_out_x[k] = float(u_x), u_out_y[k] = float(u_y), u_out_z[k] = float(u_z);
+      normal_coefficient[k] = float(c_n), tangential_coefficient[k] = float(c_t), friction_coefficient[k] = float(c_f);
     }
     for (std::size_t q = 0; q < count; ++q) {
       s.contact_W += contact_power[q];
       s.normal_damping_W += normal_power[q];
       s.tangential_damping_W += tangential_power[q];
       s.friction_W += friction_power[q];
-      const ContactRef& ref = group.refs[first + q];
-      terms[kept] = KickTerm{ref.i,
-                             ref.wall == ContactRef::no_wall ? ref.j : no_kick,
-                             float(ref.lever_i_m),
-                             float(ref.lever_j_m),
-                             Eigen::Vector3f(float(nx[first + q]), float(ny[first + q]), float(nz[first + q])),
-                             Eigen::Vector3f(float(ux[q]), float(uy[q]), float(uz[q])),
-                             float(normal_coefficient[q]),
-                             float(tangential_coefficient[q]),
-                             float(friction_coefficient[q])};
-      kept += (normal_coefficient[q] != 0.0 || tangential_coefficient[q] != 0.0 || friction_coefficient[q] != 0.0);
+      const std::size_t k = first + q;
+      const ContactRef& ref = group.refs[k];
+      body_i[k] = ref.i;
+      body_j[k] = ref.wall == ContactRef::no_wall ? ref.j : no_kick;
+      lever_i[k] = float(ref.lever_i_m);
+      lever_j[k] = float(ref.lever_j_m);
     }
   }
   // A law's extra torque (rolling, twisting) at the law's relative spin; the built-in laws have none.
@@ -336,7 +354,6 @@ void EnergyLedger::observe_group(const Simulation& sim, const ObservedContactGro
     if (wx)
       for (std::size_t k = 0; k < group.size; ++k) s.contact_W += tx[k] * wx[k] + ty[k] * wy[k] + tz[k] * wz[k];
   }
-  part.kick_term_count = kept;
   part.at_law_velocities = s;
 }
 

@@ -113,24 +113,33 @@ class EnergyLedger final : public ContactPassObserver {
   struct ContactSums {
     double contact_W = 0.0, normal_damping_W = 0.0, tangential_damping_W = 0.0, friction_W = 0.0;
   };
-  /// What one contact's dissipation powers add per unit of its bodies' half kicks (the powers
-  /// are linear in them; energy_ledger.cpp). In single precision: 52 B per contact travel
-  /// through memory, against 96 in double, and over 1,000 steps of the reference mill the
-  /// ledger's terms moved by at most 3.7e-11 of themselves (the kick terms are a correction;
-  /// docs/performance-history.md, "Fifteenth and sixteenth sessions").
-  struct KickTerm {
-    std::uint32_t i, j;  ///< j = the store's size (a body with no kick) for a wall contact
-    float lever_i_m, lever_j_m;
-    Eigen::Vector3f normal;
-    Eigen::Vector3f tangent_m_per_s;  ///< the tangential velocity, less any part along the normal
-    float normal_damping_N;  ///< normal damping power / overlap rate
-    float tangential_damping_N_s_per_m, friction_N_s_per_m;  ///< those powers / |v_t|^2
+  /// What each contact's dissipation powers add per unit of its bodies' half kicks (the powers
+  /// are linear in them; energy_ledger.cpp), column by column, so that observe_group writes them
+  /// and finish_group reads them in SIMD lanes (packed in a struct per contact, the driver from
+  /// the reference mill's dense state took 1.026 times as long on one thread and 1.020 on two;
+  /// docs/performance-history.md, "Twenty-eighth session"). In single precision: 52 B per contact travel through memory, against 96 in
+  /// double, and over 1,000 steps of the reference mill the ledger's terms moved by at most
+  /// 3.7e-11 of themselves (the kick terms are a correction; docs/performance-history.md,
+  /// "Fifteenth and sixteenth sessions").
+  enum KickColumn : std::size_t {
+    lever_i_m, lever_j_m,
+    normal_x, normal_y, normal_z,
+    tangent_x_m_per_s, tangent_y_m_per_s, tangent_z_m_per_s,  ///< the tangential velocity, less any part along the normal
+    normal_damping_N,                                          ///< normal damping power / overlap rate
+    tangential_damping_N_s_per_m, friction_N_s_per_m,          ///< those powers / |v_t|^2
+    kick_columns
   };
   /// A contact group's sums and terms, from the pass; on cache lines of its own (threads).
   struct alignas(64) GroupPart {
     ContactSums at_law_velocities;
-    std::vector<KickTerm> kick_terms;  ///< [0, kick_term_count) hold this pass's; kept between passes
-    std::size_t kick_term_count = 0;
+    /// This pass's contacts' bodies, i then j, `room` each (j = the store's size, a body with no
+    /// kick, for a wall contact), and their terms, kick_columns columns of `room`; kept between
+    /// passes.
+    std::vector<std::uint32_t> bodies;
+    std::vector<float> terms;
+    std::size_t room = 0, count = 0;
+    float* column(KickColumn c) { return terms.data() + c * room; }
+    const float* column(KickColumn c) const { return terms.data() + c * room; }
   };
 
   std::optional<Sample> take_sample(const Simulation& sim);
@@ -146,7 +155,7 @@ class EnergyLedger final : public ContactPassObserver {
   std::vector<std::uint32_t> prescribed_index_;
   std::uint64_t prescribed_layout_ = ~std::uint64_t{0};
   std::vector<ParticleSums> particle_sums_;  ///< by block, of the last pass (finish_block)
-  /// Each body's half kicks at the last pass's end, and a last one of zero (KickTerm::j).
+  /// Each body's half kicks at the last pass's end, and a last one of zero (GroupPart::bodies).
   std::vector<Eigen::Vector3f> velocity_kick_m_per_s_, spin_kick_rad_per_s_;
   std::vector<GroupPart> groups_;            ///< by contact group of the last force pass
   std::vector<ContactSums> contact_sums_;    ///< by contact group, of the last pass (finish_group)
