@@ -50,9 +50,11 @@ void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::uniqu
   ++rebuild_count_;
   // The carry-over's scratch (48 B per touching pair) is given back: kept, it would take the
   // densest bed over 1 KiB per ball, and building it again, page faults included, takes 0.5-0.7 ms
-  // per rebuild of the reference case. (The lists themselves are kept, with room to grow: there a
-  // reallocated history list, 2.7 MB, cost 8-13 ms per rebuild in page faults.)
-  std::vector<Kept>().swap(kept_);
+  // per rebuild of the reference case. From 32 MiB on it comes on huge pages (HugePageAllocator):
+  // on 4 KiB pages, 48 MB of it took a rebuild of 200,000 balls 3.5 times as long. (The lists
+  // themselves are kept, with room to grow: in the reference case a reallocated history list,
+  // 2.7 MB, cost 8-13 ms per rebuild in page faults.)
+  decltype(kept_)().swap(kept_);
 }
 
 void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index,

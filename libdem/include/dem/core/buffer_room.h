@@ -6,8 +6,8 @@
 namespace dem {
 
 /// The heap bytes a vector holds (its capacity, not its size).
-template <class T>
-std::size_t heap_bytes(const std::vector<T>& v) {
+template <class T, class Allocator>
+std::size_t heap_bytes(const std::vector<T, Allocator>& v) {
   return v.capacity() * sizeof(T);
 }
 

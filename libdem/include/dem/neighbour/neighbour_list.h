@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dem/contact/contact_state.h"
+#include "dem/core/huge_page_allocator.h"
 #include "dem/geometry/wall.h"
 #include "dem/neighbour/pair_search.h"
 
@@ -152,7 +153,7 @@ class NeighbourList {
     std::uint32_t partner;
     ContactHistory history;  ///< seen from the first partner now
   };
-  std::vector<Kept> kept_;
+  std::vector<Kept, HugePageAllocator<Kept>> kept_;
   std::vector<std::uint8_t> wall_flag_;  ///< per particle: a candidate of the wall being built
 };
 
