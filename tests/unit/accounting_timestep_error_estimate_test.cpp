@@ -117,7 +117,7 @@ TEST_CASE("Time-step estimate: the force pass's candidates are the fastest impac
   // Forty balls of two sizes dropped on the floor at different speeds, touching at different
   // steps. The reference goes through every contact of every step's records with the key's
   // definition (Hertz t_c grows with m*^2 / (R* v)); the estimate reads the contacts in the force
-  // pass, in runs of eight.
+  // pass, in runs of 32, each group against the best of the steps before.
   auto run = [](bool records) {
     auto sim = test::one_material({1e-6, Integrator::velocity_verlet, Vec3::Zero(), 0.0}, ContactLawSpec{});
     sim->set_keep_contact_records(records);

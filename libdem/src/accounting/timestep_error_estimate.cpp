@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "dem/contact/contact_law_registry.h"
 #include "dem/contact/hertz_impact.h"
@@ -69,35 +70,50 @@ void TimestepErrorEstimate::observe_group(const Simulation& sim, const ObservedC
   using F = ContactField;
   const double *rate = group.contacts[F::overlap_rate_m_per_s], *mass = group.contacts[F::effective_mass_kg],
                *radius = group.contacts[F::effective_radius_m];
-  // The key as a fraction, compared crosswise: no division per contact. A receding contact's
-  // denominator is 0, so it never wins, with no branch on the approach (half the contacts
-  // recede). The best starts at 1 / 0, larger than any.
-  double best_numerator = 1.0, best_denominator = 0.0;
+  // A receding contact's denominator is 0, so it never wins, with no branch on the approach (half
+  // the contacts recede). Only a contact with a smaller key than the run's best so far can change
+  // the estimate (observe() takes a group's candidate only then), so the group starts from that
+  // best: most groups hold no such contact, and their contacts are only tested in SIMD lanes
+  // (started from 1 / 0, every group went through its first contacts in order, and the driver
+  // from the reference mill's dense state took 1.03 times as long on one thread and on two;
+  // docs/performance-history.md, "Twenty-eighth session").
+  Candidate start;
+  if (group.interaction < static_cast<int>(candidates_.size()) && candidates_[group.interaction])
+    start = *candidates_[group.interaction];
+  double best_numerator = start.key_numerator, best_denominator = start.key_denominator;
   std::size_t best = group.size;
-  auto numerator = [&](std::size_t k) { return linear ? mass[k] : mass[k] * mass[k]; };
-  auto denominator = [&](std::size_t k) {
-    return linear ? double(rate[k] > 0.0) : radius[k] * std::max(rate[k], 0.0);  // max: no branch
+  auto find_best = [&](auto linear_law) {
+    constexpr bool linear = decltype(linear_law)::value;
+    auto numerator = [&](std::size_t k) { return linear ? mass[k] : mass[k] * mass[k]; };
+    auto denominator = [&](std::size_t k) {
+      return linear ? double(rate[k] > 0.0) : radius[k] * std::max(rate[k], 0.0);  // max: no branch
+    };
+    auto beats_best = [&](std::size_t k) { return numerator(k) * best_denominator < best_numerator * denominator(k); };
+    // A new best is rare after the first few contacts: each run of contacts is first tested
+    // against the best at its start, in SIMD lanes, with no dependence from one contact to the
+    // next (a running best made the loop wait on each comparison), and only a run that holds a
+    // better one is gone through in order, which finds the same contact.
+    constexpr std::size_t run = 32;
+    for (std::size_t first = 0; first < group.size; first += run) {
+      const std::size_t last = std::min(group.size, first + run);
+      unsigned any = 0;
+      for (std::size_t k = first; k < last; ++k) any |= unsigned(beats_best(k));
+      if (!any) continue;
+      for (std::size_t k = first; k < last; ++k)
+        if (beats_best(k)) {
+          best_numerator = numerator(k);
+          best_denominator = denominator(k);
+          best = k;
+        }
+    }
   };
-  auto beats_best = [&](std::size_t k) { return numerator(k) * best_denominator < best_numerator * denominator(k); };
-  // A new best is rare after the first few contacts: each run of contacts is first tested
-  // against the best at its start, with no dependence from one contact to the next (a running
-  // best made the loop wait on each comparison), and only a run that holds a better one is gone
-  // through in order, which finds the same contact.
-  constexpr std::size_t run = 8;
-  for (std::size_t first = 0; first < group.size; first += run) {
-    const std::size_t last = std::min(group.size, first + run);
-    bool any = false;
-    for (std::size_t k = first; k < last; ++k) any |= beats_best(k);
-    if (!any) continue;
-    for (std::size_t k = first; k < last; ++k)
-      if (beats_best(k)) {
-        best_numerator = numerator(k);
-        best_denominator = denominator(k);
-        best = k;
-      }
-  }
+  // The law's form chosen once per group: tested per contact, with a bool for `any`, GCC left the
+  // runs' test scalar.
+  if (linear)
+    find_best(std::true_type{});
+  else
+    find_best(std::false_type{});
   if (best == group.size) return;
-  const double best_key = best_numerator / best_denominator;
   FastestImpact f;
   f.interaction = group.interaction;
   f.kind = contact_kind(sim.particles(), group.refs[best]);
@@ -105,7 +121,7 @@ void TimestepErrorEstimate::observe_group(const Simulation& sim, const ObservedC
   f.approach_speed_m_per_s = rate[best];
   f.effective_mass_kg = mass[best];
   f.effective_radius_m = radius[best];
-  group_candidates_[group.index].candidate = Candidate{best_key, f};
+  group_candidates_[group.index].candidate = Candidate{best_numerator, best_denominator, f};
 }
 
 void TimestepErrorEstimate::observe(const Simulation& sim) {
@@ -118,7 +134,7 @@ void TimestepErrorEstimate::observe(const Simulation& sim) {
   for (const GroupCandidate& g : group_candidates_) {
     if (!g.candidate) continue;
     std::optional<Candidate>& best = candidates_[g.candidate->impact.interaction];
-    if (!best || g.candidate->key < best->key) best = g.candidate;
+    if (!best || g.candidate->has_smaller_key_than(*best)) best = g.candidate;
   }
 }
 

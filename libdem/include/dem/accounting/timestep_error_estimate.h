@@ -66,10 +66,14 @@ class TimestepErrorEstimate final : public ContactPassObserver {
  private:
   /// Per interaction, the contact whose key orders its contact time: Hertz t_c is proportional
   /// to (m*^2 / (E*^2 R* v))^(1/5) and E* is fixed per interaction, so key = m*^2 / (R* v); a
-  /// linear law's t_c depends on m* alone.
+  /// linear law's t_c depends on m* alone. The key is kept as a fraction, compared crosswise
+  /// (no division per contact); a receding contact's denominator is 0.
   struct Candidate {
-    double key = 0.0;
+    double key_numerator = 1.0, key_denominator = 0.0;  ///< 1 / 0: larger than any key
     FastestImpact impact;
+    bool has_smaller_key_than(const Candidate& other) const {
+      return key_numerator * other.key_denominator < other.key_numerator * key_denominator;
+    }
   };
   std::vector<std::optional<Candidate>> candidates_;        ///< by interaction, over the run
   /// By contact group of the last force pass (on cache lines of their own: threads).
