@@ -1,9 +1,10 @@
 #pragma once
 // An allocator for large scratch buffers that are allocated afresh each time they are used (the
 // neighbour rebuild's history carry-over). From huge_page_allocator_threshold_bytes on, a buffer
-// is mapped on its own and the kernel is asked to back it with transparent huge pages (Linux,
-// madvise(MADV_HUGEPAGE); Debian's default THP mode, "madvise", grants them only on request): a
-// buffer of tens of MB then costs a few dozen page faults instead of thousands. Smaller buffers,
+// is mapped on its own, on a huge page's boundary, and the kernel is asked to back it with
+// transparent huge pages (Linux, madvise(MADV_HUGEPAGE); in the kernel's "madvise" mode, this
+// machine's, they come only on request): a buffer of tens of MB then costs a few dozen page faults
+// instead of thousands. Smaller buffers,
 // and other systems, get operator new. The pages are advice only: where the kernel has no huge
 // page to give, the buffer works the same.
 #include <cstddef>
