@@ -117,10 +117,10 @@ class EnergyLedger final : public ContactPassObserver {
   /// are linear in them; energy_ledger.cpp), column by column, so that observe_group writes them
   /// and finish_group reads them in SIMD lanes (packed in a struct per contact, the driver from
   /// the reference mill's dense state took 1.026 times as long on one thread and 1.020 on two;
-  /// docs/performance-history.md, "Twenty-eighth session"). In single precision: 52 B per contact travel through memory, against 96 in
-  /// double, and over 1,000 steps of the reference mill the ledger's terms moved by at most
-  /// 3.7e-11 of themselves (the kick terms are a correction; docs/performance-history.md,
-  /// "Fifteenth and sixteenth sessions").
+  /// docs/performance-history.md, "Twenty-eighth session"). In single precision: 52 B per
+  /// contact travel through memory, against 96 in double, and over 1,000 steps of the reference
+  /// mill the ledger's terms moved by at most 3.7e-11 of themselves (the kick terms are a
+  /// correction; docs/performance-history.md, "Fifteenth and sixteenth sessions").
   enum KickColumn : std::size_t {
     lever_i_m, lever_j_m,
     normal_x, normal_y, normal_z,
