@@ -48,14 +48,16 @@ void BM_rebuild(benchmark::State& state) {
   for (std::size_t u = 0; u < list.pairs().size(); ++u) {
     const PairCandidate c = list.pairs()[u];
     const double reach = particles.radius_m[c.i] + particles.radius_m[c.j];
-    list.pair_touching()[u] = (particles.position_m[c.i] - particles.position_m[c.j]).squaredNorm() < reach * reach;
-    touching += list.pair_touching()[u];
+    if ((particles.position_m[c.i] - particles.position_m[c.j]).squaredNorm() >= reach * reach) continue;
+    list.pair_histories().set(static_cast<std::uint32_t>(u), ContactHistory{});
+    ++touching;
   }
   for (auto _ : state) {
     list.rebuild(particles, no_walls, 0.0, threads);
     benchmark::DoNotOptimize(list.pairs().data());
   }
   state.counters["touching_per_particle"] = static_cast<double>(touching) / static_cast<double>(n);
+  state.counters["candidates_per_particle"] = static_cast<double>(list.pairs().size()) / static_cast<double>(n);
 }
 
 BENCHMARK(BM_rebuild)

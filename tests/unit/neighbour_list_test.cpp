@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include "dem/contact/hertz_impact.h"
@@ -159,8 +160,8 @@ struct Row {
 void tag_touching(const ParticleStore& p, NeighbourList& list) {
   for (std::size_t u = 0; u < list.pairs().size(); ++u) {
     const PairCandidate& c = list.pairs()[u];
-    list.pair_touching()[u] = (p.position_m[c.i] - p.position_m[c.j]).norm() < p.radius_m[c.i] + p.radius_m[c.j];
-    list.set_pair_history(u, list.pair_touching()[u] ? tagged_history(p.id[c.i], p.id[c.j]) : ContactHistory{});
+    if ((p.position_m[c.i] - p.position_m[c.j]).norm() < p.radius_m[c.i] + p.radius_m[c.j])
+      list.pair_histories().set(static_cast<std::uint32_t>(u), tagged_history(p.id[c.i], p.id[c.j]));
   }
   for (WallCandidate& c : list.wall_candidates()[0]) {
     c.touching = p.position_m[c.i].z() < p.radius_m[c.i];
@@ -184,11 +185,12 @@ void check_histories(const ParticleStore& p, const NeighbourList& list, bool spr
     const PairCandidate& c = list.pairs()[u];
     const bool should = (p.position_m[c.i] - p.position_m[c.j]).norm() < p.radius_m[c.i] + p.radius_m[c.j];
     INFO("pair of ids " << p.id[c.i] << ", " << p.id[c.j]);
-    CHECK(bool(list.pair_touching()[u]) == should);
-    if (!should) continue;
+    const std::optional<std::size_t> record = list.pair_histories().find(static_cast<std::uint32_t>(u));
+    CHECK(record.has_value() == should);
+    if (!should || !record) continue;
     ++touching;
     const ContactHistory expected = tagged_history(p.id[c.i], p.id[c.j]);
-    const ContactHistory h = list.pair_history(u);
+    const ContactHistory h = list.pair_histories().history(PairHistoryBlocks::block_of(u), *record);
     CHECK(h.tangential_displacement_m == (springs ? expected.tangential_displacement_m : Vec3::Zero()));
     CHECK(h.normal_force_N == (normals ? expected.normal_force_N : 0.0));
     CHECK(h.overlap_m == (normals ? expected.overlap_m : 0.0));
@@ -234,21 +236,25 @@ TEST_CASE("Neighbour list keeps only the history parts its scene's laws use", "[
     full.rebuild(row.particles, row.walls, 0.0);
     part.rebuild(row.particles, row.walls, 0.0);
     part.keep_history(springs, normals);
+    tag_touching(row.particles, full);
     tag_touching(row.particles, part);
     shuffle(row.particles, 11);
     full.rebuild(row.particles, row.walls, 0.0);
     part.rebuild(row.particles, row.walls, 0.0);
     check_histories(row.particles, part, springs, normals);
-    // 24 B per candidate for the spring, 16 B for the normal force and overlap (and the same
-    // share of the lists' room to grow, at most 1/16 more).
-    const std::size_t saved = (springs ? 0 : 24) + (normals ? 0 : 16), n = full.pairs().size();
-    CHECK(full.memory_bytes() - part.memory_bytes() >= saved * n);
-    CHECK(full.memory_bytes() - part.memory_bytes() <= saved * (n + n / 16 + 1));
+    // 24 B per touching pair for the spring, 16 B for the normal force and overlap (and the same
+    // share of the blocks' room to grow: an eighth more, and 16 records).
+    const std::size_t saved = (springs ? 0 : 24) + (normals ? 0 : 16), touching = 9;
+    REQUIRE(part.pair_histories().block_count() == 1);
+    CHECK(full.memory_bytes() - part.memory_bytes() >= saved * touching);
+    CHECK(full.memory_bytes() - part.memory_bytes() <= saved * (touching + touching / 8 + 16));
     // Taken up again, a part starts from zero; the other keeps its values.
     part.keep_history(true, true);
-    for (std::size_t u = 0; u < part.pairs().size(); ++u) {
-      if (!springs) CHECK(part.pair_history(u).tangential_displacement_m == Vec3::Zero());
-      if (!normals) CHECK(part.pair_history(u).normal_force_N == 0.0);
+    const PairHistoryBlocks& histories = part.pair_histories();
+    REQUIRE(histories.touching(0).size() == touching);
+    for (std::size_t r = 0; r < touching; ++r) {
+      if (!springs) CHECK(histories.history(0, r).tangential_displacement_m == Vec3::Zero());
+      if (!normals) CHECK(histories.history(0, r).normal_force_N == 0.0);
     }
     check_histories(row.particles, part, springs, normals);
   }

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <exception>
 #include <numeric>
+#include <span>
 #include <string>
 
-#include "dem/contact/contact_batch.h"
 #include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 
@@ -51,43 +51,60 @@ void NeighbourList::rebuild(const ParticleStore& p, const std::vector<std::uniqu
   // The carry-over's scratch (48 B per touching pair) is given back: kept, it would take the
   // densest bed over 1 KiB per ball, and building it again, page faults included, takes 0.5-0.7 ms
   // per rebuild of the reference case. From 32 MiB on it comes on huge pages (HugePageAllocator):
-  // on 4 KiB pages, 48 MB of it took a rebuild of 200,000 balls 3.5 times as long. (The lists
-  // themselves are kept, with room to grow: in the reference case a reallocated history list,
-  // 2.7 MB, cost 8-13 ms per rebuild in page faults.)
+  // on 4 KiB pages, 48 MB of it took a rebuild of 200,000 balls 3.5 times as long. (The pairs and
+  // the history blocks are kept, with room to grow: in the reference case a reallocated history
+  // list, a slot per candidate then, 2.7 MB, cost 8-13 ms per rebuild in page faults.)
   decltype(kept_)().swap(kept_);
 }
 
 void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vector<std::uint32_t>& now_index,
                                          int threads) {
-  // The touching pairs of the last build, by their first partner now: O(1) look-up per new pair.
+  // The touching pairs of the last force evaluation, by their first partner now: O(1) look-up
+  // per new pair.
   const std::size_t n = p.size();
   kept_start_.assign(n + 2, 0);
-  for (std::size_t u = 0; u < pairs_.size(); ++u)
-    if (pair_touching_[u]) ++kept_start_[std::min(now_index[pairs_[u].i], now_index[pairs_[u].j]) + 2];
+  for (std::size_t b = 0; b < histories_.block_count(); ++b)
+    for (const std::uint32_t u : histories_.touching(b))
+      ++kept_start_[std::min(now_index[pairs_[u].i], now_index[pairs_[u].j]) + 2];
   for (std::size_t k = 2; k < kept_start_.size(); ++k) kept_start_[k] += kept_start_[k - 1];
   kept_.resize(kept_start_.back());
-  for (std::size_t u = 0; u < pairs_.size(); ++u) {
-    if (!pair_touching_[u]) continue;
-    const std::uint32_t a = now_index[pairs_[u].i], b = now_index[pairs_[u].j];
-    const ContactHistory h = pair_history(u);
-    kept_[kept_start_[std::min(a, b) + 1]++] = a < b ? Kept{b, h} : Kept{a, flipped(h)};
+  for (std::size_t b = 0; b < histories_.block_count(); ++b) {
+    const std::span<const std::uint32_t> touching = histories_.touching(b);
+    for (std::size_t r = 0; r < touching.size(); ++r) {
+      const std::uint32_t a = now_index[pairs_[touching[r]].i], c = now_index[pairs_[touching[r]].j];
+      const ContactHistory h = histories_.history(b, r);
+      kept_[kept_start_[std::min(a, c) + 1]++] = a < c ? Kept{c, h} : Kept{a, flipped(h)};
+    }
   }
   // kept_start_[k] .. kept_start_[k + 1] now holds the kept pairs whose first partner is k.
 
   // The old list is no longer needed: the new one is found in its place, about as long.
   fit_room_with_headroom(pairs_, pairs_.size());
   grid_.find_pairs(p, skin_m_, pairs_, threads);
-  assign_with_room(pair_touching_, pairs_.size(), std::uint8_t{0});
-  assign_with_room(pair_history_values_, pairs_.size() * record_values(keeps_spring_, keeps_normal_), 0.0);
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::size_t u = 0; u < pairs_.size(); ++u) {
-    const PairCandidate f = pairs_[u];
-    for (std::uint32_t e = kept_start_[f.i]; e < kept_start_[f.i + 1]; ++e)
-      if (kept_[e].partner == f.j) {
-        pair_touching_[u] = 1;
-        set_pair_history(u, kept_[e].history);
-        break;
+  histories_.reset(pairs_.size());
+  // Block by block, each on one thread: a block's records are its own.
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    std::vector<std::uint32_t> touching, kept_entry;
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < histories_.block_count(); ++b) {
+      const std::size_t first = b * PairHistoryBlocks::block_candidates;
+      const std::size_t last = std::min(pairs_.size(), first + PairHistoryBlocks::block_candidates);
+      touching.clear();
+      kept_entry.clear();
+      for (std::size_t u = first; u < last; ++u) {
+        const PairCandidate f = pairs_[u];
+        for (std::uint32_t e = kept_start_[f.i]; e < kept_start_[f.i + 1]; ++e)
+          if (kept_[e].partner == f.j) {
+            touching.push_back(static_cast<std::uint32_t>(u));
+            kept_entry.push_back(e);
+            break;
+          }
       }
+      histories_.renew(b, touching.data(), touching.size());
+      for (std::size_t r = 0; r < touching.size(); ++r) histories_.set_history(b, r, kept_[kept_entry[r]].history);
+      histories_.settle(b);
+    }
   }
 }
 
@@ -150,27 +167,6 @@ void NeighbourList::build_wall_candidates(const ParticleStore& p, const std::vec
   }
 }
 
-void NeighbourList::store_pair_histories(const ContactColumns& b, std::span<const std::uint32_t> slots) {
-  // One loop per layout, known to the compiler, not a test of the parts per contact: this runs
-  // for every contact of every step.
-  with_history_layout([&](auto spring, auto normal) {
-    for (std::size_t k = 0; k < slots.size(); ++k)
-      set_pair_history_kept<decltype(spring)::value, decltype(normal)::value>(slots[k], b.history(k));
-  });
-}
-
-void NeighbourList::keep_history(bool tangential_spring, bool normal_history) {
-  if (tangential_spring == keeps_spring_ && normal_history == keeps_normal_) return;
-  // Laid out again (rarely: when the scene's laws change): the parts kept on are copied, a part
-  // added starts from zero (pair_history reads a part not kept as zero).
-  std::vector<ContactHistory> histories(pairs_.size());
-  for (std::size_t u = 0; u < pairs_.size(); ++u) histories[u] = pair_history(u);
-  keeps_spring_ = tangential_spring;
-  keeps_normal_ = normal_history;
-  std::vector<double>(pairs_.size() * record_values(tangential_spring, normal_history), 0.0).swap(pair_history_values_);
-  for (std::size_t u = 0; u < pairs_.size(); ++u) set_pair_history(u, histories[u]);
-}
-
 std::vector<std::uint32_t> NeighbourList::spatial_order(const ParticleStore& p) {
   std::vector<std::uint32_t> order;
   grid_.cell_order(p, skin_m_, order);
@@ -178,7 +174,7 @@ std::vector<std::uint32_t> NeighbourList::spatial_order(const ParticleStore& p) 
 }
 
 std::size_t NeighbourList::memory_bytes() const {
-  std::size_t bytes = heap_bytes(pairs_) + heap_bytes(pair_touching_) + heap_bytes(pair_history_values_) +
+  std::size_t bytes = heap_bytes(pairs_) + histories_.memory_bytes() +
                       heap_bytes(position_at_build_m_) + heap_bytes(id_at_build_) + heap_bytes(kept_start_) +
                       heap_bytes(kept_) + heap_bytes(wall_flag_) + grid_.memory_bytes();
   for (const auto& list : wall_candidates_) bytes += heap_bytes(list);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <exception>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 
@@ -22,8 +23,9 @@
 namespace dem {
 
 namespace {
-// Candidates per work item of the force pass.
-constexpr std::size_t candidates_per_item = 1024;
+// Candidates per work item of the force pass: a pair item is one block of the pairs' histories,
+// which only its thread reads and writes.
+constexpr std::size_t candidates_per_item = PairHistoryBlocks::block_candidates;
 // A wall item holds the candidates of one block of this many particles (plan_work).
 constexpr std::uint32_t wall_item_particles = 1024;
 // A particle's force sum and moves cost about 5 candidate tests (plan_work's unit).
@@ -816,7 +818,7 @@ void Simulation::keep_used_histories() {
 }
 
 Simulation::GatherPairs Simulation::gather_pairs_for(const NeighbourList& list) const {
-  return list.with_history_layout([](auto spring, auto normal) -> GatherPairs {
+  return list.pair_histories().with_layout([](auto spring, auto normal) -> GatherPairs {
     return &Simulation::gather_pair_contacts<decltype(spring)::value, decltype(normal)::value>;
   });
 }
@@ -825,22 +827,18 @@ template <bool Spring, bool Normal>
 void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state) {
   const ParticleStore& p = particles_;
   const std::vector<PairCandidate>& pairs = neighbours_->pairs();
-  NeighbourList& list = *neighbours_;
-  std::vector<std::uint8_t>& touching = list.pair_touching();
-  // First the test of every candidate, without a branch on its outcome (a quarter of them touch,
-  // unpredictably): the touching ones are listed, and those that stopped touching are marked so.
-  // A pair's stored history counts only while it touches: a contact that begins starts from zero.
-  const WorkItem& work = items_[item];
+  PairHistoryBlocks& histories = neighbours_->pair_histories();
+  // First the test of every candidate, without a branch on its outcome (a quarter of them touch in
+  // the reference mill, unpredictably): the touching ones are listed.
+  const WorkItem& work = items_[item];  // the histories' block `item`
+  histories.prefetch_head(item);
   std::vector<std::uint32_t>& touch = state.touching_candidates;
   touch.resize(work.end - work.begin);
   std::size_t count = 0;
   {
-    // The arrays as local pointers: the byte stores into `touching` may alias anything, and would
-    // otherwise make the loop load every vector's data pointer again after each of them.
     const PairCandidate* candidate = pairs.data();
     const double* radius_m = p.radius_m.data();
     const Vec3* position_m = p.position_m.data();
-    std::uint8_t* touched = touching.data();
     std::uint32_t* listed = touch.data();
     for (std::size_t u = work.begin, end = work.end; u < end; ++u) {
       const PairCandidate c = candidate[u];
@@ -848,13 +846,12 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
       const bool now = (position_m[c.i] - position_m[c.j]).squaredNorm() < reach * reach;
       listed[count] = static_cast<std::uint32_t>(u);
       count += now;
-      if (touched[u] && !now) touched[u] = 0;
     }
   }
-  for (std::size_t m = 0; m < count; ++m) list.prefetch_pair_history_kept<Spring, Normal>(touch[m]);
   // Then each touching pair's interaction, and the pairs into their groups, one interaction after
-  // the other (in candidate order within each): the history a contact starts from (zero for one
-  // that begins) and its particles. Last, each group's kinematics in one loop over its new
+  // the other (in candidate order within each): its particles, and the history it starts from,
+  // found by a merge with the block's touching pairs of the last pass (in candidate order too; a
+  // contact that begins starts from zero). Last, each group's kinematics in one loop over its new
   // contacts, which the compiler vectorises (built contact by contact here, with a square root and
   // up to four divisions each, the one-thread step from the reference state took 1.02 times as
   // long; docs/performance-history.md, "Twenty-fourth session").
@@ -869,6 +866,7 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
     if (g < 0) share.missing_pair = std::min<std::size_t>(share.missing_pair, touch[m]);
     else ++per_interaction[g];
   }
+  const std::span<const std::uint32_t> before = histories.touching(item);
   Group* groups = item_groups(item, state);
   std::vector<std::uint32_t>& integrated = state.contact_integrated_ends;
   for (int g = 0; g < static_cast<int>(interactions_.size()); ++g) {
@@ -883,14 +881,14 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
     std::uint32_t* slot = group.history_slot.data();
     ContactRef* refs = group.refs.data();
     std::uint32_t* ends = integrated.data();
-    for (std::size_t m = 0, k = first; k < end; ++m) {
+    for (std::size_t m = 0, k = first, r = 0; k < end; ++m) {
       if (interaction[m] != g) continue;
       const std::uint32_t u = touch[m];
-      const bool continues = touching[u] != 0;
-      touching[u] = 1;
+      while (r < before.size() && before[r] < u) ++r;
+      const bool continues = r < before.size() && before[r] == u;
       const PairCandidate c = pairs[u];
-      columns.set_history(k, continues ? list.pair_history_kept<Spring, Normal>(u) : ContactHistory{});
-      slot[k] = u;
+      columns.set_history(k, continues ? histories.history_kept<Spring, Normal>(item, r) : ContactHistory{});
+      slot[k] = static_cast<std::uint32_t>(m);
       refs[k] = {c.i, c.j, ContactRef::no_wall, 0.0, 0.0};
       ends[k - first] = std::uint32_t{p.motion[c.i] == Motion::integrated} |
                         std::uint32_t{p.motion[c.j] == Motion::integrated} << 1;
@@ -898,6 +896,11 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
     }
     fill_pair_kinematics(group, first, integrated.data());
   }
+  // The block's touching pairs are now this pass's: record m is touch[m], whose history
+  // evaluate_item stores (a pair without an interaction, which fails the step, keeps zero).
+  histories.renew(item, touch.data(), count);
+  for (std::size_t m = 0; m < count; ++m)
+    if (interaction[m] < 0) histories.set_history_kept<Spring, Normal>(item, m, ContactHistory{});
 }
 
 // The operations and their order are those of the contact-by-contact build it replaced (and
@@ -1039,7 +1042,7 @@ void Simulation::evaluate_item(std::size_t item, ForceShare& share, ThreadState&
     }
     const ContactColumns columns = group.batch.columns();
     if (item < pair_items_) {
-      neighbours_->store_pair_histories(columns, group.history_slot);
+      neighbours_->pair_histories().store(item, columns, group.history_slot);
     } else {
       std::vector<WallCandidate>& list = neighbours_->wall_candidates()[static_cast<std::size_t>(items_[item].wall)];
       for (std::size_t k = 0; k < group.batch.size(); ++k) list[group.history_slot[k]].history = columns.history(k);

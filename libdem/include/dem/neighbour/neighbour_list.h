@@ -4,22 +4,20 @@
 // skin; histories of touching contacts survive a rebuild, matched by the partners' stable ids.
 #include <cstdint>
 #include <memory>
-#include <span>
-#include <type_traits>
 #include <vector>
 
 #include "dem/contact/contact_state.h"
 #include "dem/core/huge_page_allocator.h"
 #include "dem/geometry/wall.h"
+#include "dem/neighbour/pair_history_blocks.h"
 #include "dem/neighbour/pair_search.h"
 
 namespace dem {
 
-struct ContactColumns;
-
-/// A candidate pair (dense indices, i < j). Its state is in NeighbourList::pair_touching() and
-/// pair_history() at the same index: the force pass streams the indices of every candidate each
-/// step, and touches the histories only of those that touch (a quarter of them in a dense packing).
+/// A candidate pair (dense indices, i < j). Whether it touched at the last force evaluation, and
+/// its history, are in NeighbourList::pair_histories(): the force pass streams the indices of every
+/// candidate each step, and the histories only of those that touch (a quarter of them in the
+/// reference mill).
 using PairCandidate = IndexPair;
 
 struct WallCandidate {
@@ -51,68 +49,13 @@ class NeighbourList {
                int threads = 1);
 
   const std::vector<PairCandidate>& pairs() const { return pairs_; }
-  /// pair_touching()[u]: whether pairs()[u] touched at the last force evaluation (0 or 1).
-  std::vector<std::uint8_t>& pair_touching() { return pair_touching_; }
-  const std::vector<std::uint8_t>& pair_touching() const { return pair_touching_; }
+  /// The touching pairs of the last force evaluation and their histories, seen from each pair's
+  /// i, by blocks of pairs() (a contact that begins starts from zero).
+  PairHistoryBlocks& pair_histories() { return histories_; }
+  const PairHistoryBlocks& pair_histories() const { return histories_; }
   /// Which parts of the pairs' histories the list keeps: the union over the scene's laws
-  /// (ContactLaw::fields_used). A part not kept takes no memory and reads as zero; a part taken
-  /// up again starts from zero. Both are kept until told otherwise.
-  void keep_history(bool tangential_spring, bool normal_history);
-  /// f(spring, normal), each a std::bool_constant: whether the list keeps the spring and the
-  /// normal history, as constants for code that runs per contact (the force pass is compiled
-  /// once per layout). The *_kept functions below are valid only for the layout given.
-  template <class F>
-  decltype(auto) with_history_layout(F&& f) const {
-    using Kept = std::true_type;
-    using Not = std::false_type;
-    if (keeps_spring_) return keeps_normal_ ? f(Kept{}, Kept{}) : f(Kept{}, Not{});
-    return keeps_normal_ ? f(Not{}, Kept{}) : f(Not{}, Not{});
-  }
-  /// The history of pairs()[u], seen from its i: only meaningful while pair_touching()[u] (a
-  /// contact that ends keeps its last one until a rebuild; one that begins starts from zero).
-  ContactHistory pair_history(std::size_t u) const {
-    return with_history_layout([&](auto spring, auto normal) {
-      return pair_history_kept<decltype(spring)::value, decltype(normal)::value>(u);
-    });
-  }
-  /// Stores the parts of h the list keeps.
-  void set_pair_history(std::size_t u, const ContactHistory& h) {
-    with_history_layout([&](auto spring, auto normal) {
-      set_pair_history_kept<decltype(spring)::value, decltype(normal)::value>(u, h);
-    });
-  }
-  /// set_pair_history(slots[k], batch.history(k)) for every k of slots.
-  void store_pair_histories(const ContactColumns& batch, std::span<const std::uint32_t> slots);
-
-  template <bool Spring, bool Normal>
-  ContactHistory pair_history_kept(std::size_t u) const {
-    ContactHistory h;
-    const double* v = pair_history_values_.data() + u * record_values(Spring, Normal);
-    if constexpr (Spring) h.tangential_displacement_m = Vec3(v[0], v[1], v[2]);
-    if constexpr (Normal) {
-      h.normal_force_N = v[Spring ? 3 : 0];
-      h.overlap_m = v[Spring ? 4 : 1];
-    }
-    return h;
-  }
-  template <bool Spring, bool Normal>
-  void set_pair_history_kept(std::size_t u, const ContactHistory& h) {
-    double* v = pair_history_values_.data() + u * record_values(Spring, Normal);
-    if constexpr (Spring) {
-      v[0] = h.tangential_displacement_m.x();
-      v[1] = h.tangential_displacement_m.y();
-      v[2] = h.tangential_displacement_m.z();
-    }
-    if constexpr (Normal) {
-      v[Spring ? 3 : 0] = h.normal_force_N;
-      v[Spring ? 4 : 1] = h.overlap_m;
-    }
-  }
-  template <bool Spring, bool Normal>
-  void prefetch_pair_history_kept(std::size_t u) const {
-    if constexpr (Spring || Normal)
-      __builtin_prefetch(pair_history_values_.data() + u * record_values(Spring, Normal), 1);
-  }
+  /// (ContactLaw::fields_used; PairHistoryBlocks::keep). Both are kept until told otherwise.
+  void keep_history(bool tangential_spring, bool normal_history) { histories_.keep(tangential_spring, normal_history); }
   /// wall_candidates()[w]: particles near wall w.
   std::vector<std::vector<WallCandidate>>& wall_candidates() { return wall_candidates_; }
   const std::vector<std::vector<WallCandidate>>& wall_candidates() const { return wall_candidates_; }
@@ -133,14 +76,7 @@ class NeighbourList {
   double skin_m_;
   CellGrid grid_;
   std::vector<PairCandidate> pairs_;
-  std::vector<std::uint8_t> pair_touching_;
-  /// Values per pair: the spring's 3, the normal force and overlap's 2.
-  static constexpr std::size_t record_values(bool spring, bool normal) { return (spring ? 3 : 0) + (normal ? 2 : 0); }
-  // The pairs' histories, record_values(keeps_spring_, keeps_normal_) values per pair, next to
-  // each other (one cache line for most touching pairs): the spring (3 values, m) if kept, then
-  // the normal force (N) and the overlap (m) if kept.
-  std::vector<double> pair_history_values_;
-  bool keeps_spring_ = true, keeps_normal_ = true;
+  PairHistoryBlocks histories_;
   std::vector<std::vector<WallCandidate>> wall_candidates_;
   std::vector<Vec3> position_at_build_m_;
   std::vector<ParticleId> id_at_build_;  ///< who was at each dense index at the last build

@@ -249,9 +249,9 @@ class Simulation {
   struct alignas(64) Group {
     ContactBatch batch;
     std::vector<ContactRef> refs;
-    /// Where each contact's history lives between steps, its candidate's index in the neighbour
-    /// list (pairs(), or the item's wall's wall_candidates()): the batch holds a copy for the
-    /// law, written back after it.
+    /// Where each contact's history lives between steps: its record in the item's block of the
+    /// neighbour list's pair_histories(), or its index in the item's wall's wall_candidates().
+    /// The batch holds a copy for the law, written back after it.
     std::vector<std::uint32_t> history_slot;
     /// Empties the group for a new step, its capacity fitted to the contacts of the last one.
     void restart();
