@@ -108,7 +108,7 @@ class PairHistoryBlocks {
   std::size_t values_per_record() const { return record_values(keeps_spring_, keeps_normal_); }
   struct Block {
     std::vector<std::uint32_t> candidate;
-    std::vector<double> values;  ///< values_per_record() per candidate
+    std::vector<double> values;  ///< values_per_record() per record (touching candidate)
   };
   std::size_t checked_block_of(std::uint32_t u) const;
   /// Room for `count` records in b, kept (a block's contacts creep up and down between steps).
