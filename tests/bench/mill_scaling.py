@@ -6,7 +6,7 @@ size).
 
     mill_scaling.py BUILD_DIR [--sizes 2000,17060,...] [--threads 1,2] [--states DIR]
                     [--settle-ms T] [--settle-stages K] [--warmup W] [--steps S] [--reps R]
-                    [--work DIR] [--json OUT.json] [--png OUT.png]
+                    [--against OTHER_BUILD_DIR] [--work DIR] [--json OUT.json] [--png OUT.png]
 
 The media start on a simple cubic lattice of pitch 3.01 mm (a 10 um gap).
 
@@ -31,6 +31,10 @@ from one repetition to the next; the rows give medians. Rows report pair contact
 last timed step, so the reader can see the states are comparable.
 
 Without --states: the old, unfair curve: W steps (default 1500, 3 ms) from the lattice, then S.
+
+With --against OTHER_BUILD_DIR each run is paired with the same run of the other build, right
+after or right before it (the order swaps from one repetition to the next), and each row adds the
+median of the pairs' ratios of the cost, this build / the other, side by side in one run.
 
 Prints ns per particle-step (per core: wall time x threads / (N steps)), the library's heap bytes
 per ball and the peak resident set per ball. Needs python3; --png also matplotlib.
@@ -189,6 +193,7 @@ def main():
     ap.add_argument("--warmup", type=int, help="steps before the timed ones (300 from a state, 1500 without)")
     ap.add_argument("--steps", type=int, help="timed steps (default 500 from a state, 1000 without)")
     ap.add_argument("--reps", type=int, help="repetitions (default 3 from a state, 1 without)")
+    ap.add_argument("--against", type=pathlib.Path, help="another build dir, timed beside this one run by run")
     ap.add_argument("--work", type=pathlib.Path, default=pathlib.Path("/tmp/dem_mill_scaling"))
     ap.add_argument("--json", type=pathlib.Path)
     ap.add_argument("--png", type=pathlib.Path)
@@ -219,19 +224,23 @@ def main():
     if args.settle_only:
         return
 
+    other_tool = args.against.resolve() / "tests" / "bench" / "mill" / "dem_mill_bench" if args.against else None
     samples = {(c[0], c[1]): [] for c in cases}
+    other_samples = {(c[0], c[1]): [] for c in cases}
     for rep in range(reps):
         order = cases[rep % len(cases):] + cases[:rep % len(cases)]
         for total, threads, path, state, _ in order:
-            cmd = [str(tool), str(path), "--threads", str(threads), "--steps", str(warmup + steps),
-                   "--split-at", str(warmup)]
+            args_of_run = [str(path), "--threads", str(threads), "--steps", str(warmup + steps), "--split-at", str(warmup)]
             if state:
-                cmd += ["--state", str(state)]
-            r = run_tool(cmd)
-            samples[(total, threads)].append(r)
-            print(f"rep {rep + 1} {total} balls {threads} thread(s): "
-                  f"{r['second_ns_per_particle_step'] * threads:.1f} ns per particle-step per core, "
-                  f"{r['pair_contacts'] / r['particles']:.3f} pair contacts per ball", flush=True)
+                args_of_run += ["--state", str(state)]
+            pair = [(tool, samples)] + ([(other_tool, other_samples)] if other_tool else [])
+            for run_tool_path, into in (pair if rep % 2 == 0 else pair[::-1]):
+                r = run_tool([str(run_tool_path)] + args_of_run)
+                into[(total, threads)].append(r)
+                which = " (other build)" if into is other_samples else ""
+                print(f"rep {rep + 1} {total} balls {threads} thread(s){which}: "
+                      f"{r['second_ns_per_particle_step'] * threads:.1f} ns per particle-step per core, "
+                      f"{r['pair_contacts'] / r['particles']:.3f} pair contacts per ball", flush=True)
 
     results = []
     for total, threads, path, state, rpm in cases:
@@ -245,6 +254,12 @@ def main():
                "wall_contacts_per_ball": statistics.median(x["wall_contacts"] / x["particles"] for x in runs),
                "pair_candidates_per_ball": statistics.median(x["pair_candidates"] / x["particles"] for x in runs),
                "samples_ns_per_particle_step_per_core": ns, "warmup_steps": warmup, "timed_steps": steps}
+        if other_tool:
+            other = [x["second_ns_per_particle_step"] * threads for x in other_samples[(total, threads)]]
+            row["against"] = str(args.against)
+            row["against_ns_per_particle_step_per_core"] = statistics.median(other)
+            row["ratio_to_against"] = statistics.median(a / b for a, b in zip(ns, other))
+            row["samples_ratio_to_against"] = [a / b for a, b in zip(ns, other)]
         if fair:
             row["state"] = str(state)
             row["settle_time_s"] = info[total]["settle_time_s"]
