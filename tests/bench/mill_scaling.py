@@ -203,6 +203,10 @@ def main():
     steps = args.steps if args.steps is not None else (500 if fair else 1000)
     reps = args.reps if args.reps is not None else (3 if fair else 1)
     tool = args.build.resolve() / "tests" / "bench" / "mill" / "dem_mill_bench"
+    other_tool = args.against.resolve() / "tests" / "bench" / "mill" / "dem_mill_bench" if args.against else None
+    for t in (tool, other_tool):
+        if t and not t.is_file():
+            sys.exit(f"{t}: not found; build the dem_mill_bench target in that build directory first")
     args.work.mkdir(parents=True, exist_ok=True)
     sizes = [int(x) for x in args.sizes.split(",")]
     thread_counts = [int(x) for x in args.threads.split(",")]
@@ -224,7 +228,6 @@ def main():
     if args.settle_only:
         return
 
-    other_tool = args.against.resolve() / "tests" / "bench" / "mill" / "dem_mill_bench" if args.against else None
     samples = {(c[0], c[1]): [] for c in cases}
     other_samples = {(c[0], c[1]): [] for c in cases}
     for rep in range(reps):
@@ -258,8 +261,8 @@ def main():
             other = [x["second_ns_per_particle_step"] * threads for x in other_samples[(total, threads)]]
             row["against"] = str(args.against)
             row["against_ns_per_particle_step_per_core"] = statistics.median(other)
-            row["ratio_to_against"] = statistics.median(a / b for a, b in zip(ns, other))
             row["samples_ratio_to_against"] = [a / b for a, b in zip(ns, other)]
+            row["ratio_to_against"] = statistics.median(row["samples_ratio_to_against"])
         if fair:
             row["state"] = str(state)
             row["settle_time_s"] = info[total]["settle_time_s"]
