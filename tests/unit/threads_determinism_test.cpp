@@ -15,7 +15,8 @@
 // barrier are accounted (Simulation::thread_waits). The energy ledger and the time-step error
 // estimate, which read the contacts on the threads of the step, are bitwise the same on 1, 2 and
 // 3 threads, split either way; so are the contact statistics and the layer velocities, whose
-// samples run on those threads too.
+// samples run on those threads too. Asking for the partners' data ahead of the kinematics
+// (SimulationSettings::prefetch_partners_min_particles) changes nothing either.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -62,7 +63,8 @@ std::size_t differing(const Outcome& a, const Outcome& b) {
 /// every contact (and onto the floor), with random velocities and spins, around a blade of 9
 /// prescribed balls turning at 600 rpm.
 std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, bool records = true,
-                                            bool balance_by_time = false) {
+                                            bool balance_by_time = false,
+                                            std::size_t prefetch_min_particles = SimulationSettings{}.prefetch_partners_min_particles) {
   ContactLawSpec law;
   law.normal.incremental = true;
   law.tangential = {TangentialModel::linear_ratio, 0.2};
@@ -74,6 +76,7 @@ std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, 
   settings.spatial_sort_min_particles = 1000;
   settings.keep_contact_records = records;
   settings.balance_threads_by_time = balance_by_time;
+  settings.prefetch_partners_min_particles = prefetch_min_particles;
   settings.min_work_per_thread = 0;  // a light scene, on every thread asked for
   auto sim = test::one_material(settings, law);
   test::add_pot(*sim, 0.03, 0.1);
@@ -96,8 +99,9 @@ std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, 
   return sim;
 }
 
-Outcome run(int threads, Integrator integrator, int steps, bool records = true, bool balance_by_time = false) {
-  auto sim = mill_like_scene(threads, integrator, records, balance_by_time);
+Outcome run(int threads, Integrator integrator, int steps, bool records = true, bool balance_by_time = false,
+            std::size_t prefetch_min_particles = SimulationSettings{}.prefetch_partners_min_particles) {
+  auto sim = mill_like_scene(threads, integrator, records, balance_by_time, prefetch_min_particles);
   for (int s = 0; s < steps; ++s) sim->step();
 
   Outcome out;
@@ -154,6 +158,20 @@ TEST_CASE("Threads: 1 and 2 threads give bitwise the same run", "[simulation][th
     REQUIRE(one.threads_used == 1);
     REQUIRE(two.threads_used == 2);
     check_same_run(one, two);
+  }
+}
+
+TEST_CASE("Threads: the partners' data asked for ahead of the kinematics change nothing, bitwise",
+          "[simulation][threads]") {
+  // 2,609 particles: below the default threshold, so `plain` asks for nothing ahead.
+  REQUIRE(SimulationSettings{}.prefetch_partners_min_particles > 2609);
+  for (int threads : {1, 2}) {
+    INFO(threads << " thread(s)");
+    const Outcome plain = run(threads, Integrator::velocity_verlet, 300);
+    const Outcome asked = run(threads, Integrator::velocity_verlet, 300, true, false, 0);
+    REQUIRE(plain.totals.pair_contacts > 500);
+    REQUIRE(plain.rebuilds >= 3);
+    check_same_run(plain, asked);
   }
 }
 

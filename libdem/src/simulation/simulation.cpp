@@ -860,19 +860,22 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
   std::vector<std::size_t>& per_interaction = state.contacts_per_interaction;
   per_interaction.assign(interactions_.size(), 0);
   // The kinematics (fill_pair_kinematics) gather each contact's partner's velocity, spin and mass,
-  // which lie anywhere in two layers of the store's cells: asked for here, some hundred contacts
-  // ahead of that loop, so that on a bed whose data outgrow the caches the lines are on their way
-  // (500,000 balls: 0.88 of the one-thread step; 17,060 to 150,000 within the runs' spread). The
-  // partner's position and radius are in cache already: the test above read them. Asking for
-  // those too, ahead in the test, or for the lines of the partner's loads, cost more than it won
+  // which lie anywhere in two layers of the store's cells: on a large bed, whose data outgrow the
+  // caches, they are asked for here, some hundred contacts ahead of that loop, so that the lines
+  // are on their way (SimulationSettings::prefetch_partners_min_particles). The partner's
+  // position and radius are in cache already: the test above read them. Asking for those too,
+  // ahead in the test, or for the lines of the partner's loads, cost more than it won
   // (docs/performance-history.md, "Thirty-first session").
+  const bool ask_ahead = p.size() >= settings_.prefetch_partners_min_particles;
   const Vec3 *const velocity_m_per_s = p.velocity_m_per_s.data(), *const spin_rad_per_s = p.angular_velocity_rad_per_s.data();
   const double* const mass_kg = p.mass_kg.data();
   for (std::size_t m = 0; m < count; ++m) {
     const PairCandidate c = pairs[touch[m]];
-    __builtin_prefetch(velocity_m_per_s + c.j, 0, 2);
-    __builtin_prefetch(spin_rad_per_s + c.j, 0, 2);
-    __builtin_prefetch(mass_kg + c.j, 0, 2);
+    if (ask_ahead) {
+      __builtin_prefetch(velocity_m_per_s + c.j, 0, 2);
+      __builtin_prefetch(spin_rad_per_s + c.j, 0, 2);
+      __builtin_prefetch(mass_kg + c.j, 0, 2);
+    }
     const int g = interactions_.index(p.material[c.i], p.material[c.j]);
     interaction[m] = g;
     if (g < 0) share.missing_pair = std::min<std::size_t>(share.missing_pair, touch[m]);

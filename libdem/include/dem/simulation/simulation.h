@@ -64,6 +64,12 @@ struct SimulationSettings {
   int spatial_sort_every_rebuilds = 10;
   /// ... when it holds at least this many particles (smaller stores fit in cache anyway).
   std::size_t spatial_sort_min_particles = 4096;
+  /// The force pass asks for each contact's partner's velocity, spin and mass ahead of the
+  /// kinematics (a prefetch; the run is the same, bit for bit) when the store holds at least
+  /// this many particles (0: always). On the scaled mill it took 500,000 balls to 0.871 of the
+  /// one-thread time and 150,024 to 0.979; from 2,000 to 50,000 balls, whose data the caches
+  /// hold, it cost up to 2% (docs/performance.md, "Cost against the number of balls").
+  std::size_t prefetch_partners_min_particles = 100000;
   /// Keep every contact of the last force evaluation (kinematics, history, result: about 230 B
   /// each) for for_each_contact. With false, each thread evaluates its contacts in one scratch
   /// batch reused work item after work item, so they are never written back to memory, and only
