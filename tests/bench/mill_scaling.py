@@ -198,6 +198,12 @@ def main():
     ap.add_argument("--json", type=pathlib.Path)
     ap.add_argument("--png", type=pathlib.Path)
     args = ap.parse_args()
+    if args.png:
+        try:  # before the runs, which take minutes to hours: not after them
+            import matplotlib  # noqa: F401
+        except ImportError:
+            sys.exit(f"--png {args.png}: {sys.executable} has no matplotlib; run with a python3 that has it "
+                     "(e.g. /usr/bin/python3 with Debian's python3-matplotlib), or leave out --png")
     fair = args.states is not None
     warmup = args.warmup if args.warmup is not None else (300 if fair else 1500)
     steps = args.steps if args.steps is not None else (500 if fair else 1000)
