@@ -310,8 +310,16 @@ json run_scene(Scene& scene, const RunOptions& options) {
     std::ofstream(dir / "summary.json") << s.dump(2) << "\n";
     return s;
   };
-  auto write_final_state = [&] {
+  // What a run leaves behind, whether it ended or a run guard stopped it: the last state and the
+  // contact events still open.
+  auto finish_outputs = [&] {
+    loop_end = Clock::now();
+    progress.finish(sim.time_s(), sim.step_count());
     if (out.final_state) write_state_csv(dir / "final_state.csv", p, true);
+    if (collisions) {
+      collisions->finish();
+      collision_writer->write(collisions->take_finished());
+    }
   };
 
   try {
@@ -373,23 +381,11 @@ json run_scene(Scene& scene, const RunOptions& options) {
       if (options.show_progress) progress.update(t, sim.step_count());
     }
   } catch (const SimulationError& e) {
-    loop_end = Clock::now();
-    progress.finish(sim.time_s(), sim.step_count());
-    write_final_state();
-    if (collisions) {
-      collisions->finish();
-      collision_writer->write(collisions->take_finished());
-    }
+    finish_outputs();
     summary(e.what());
     throw;
   }
-  loop_end = Clock::now();
-  progress.finish(sim.time_s(), sim.step_count());
-  write_final_state();
-  if (collisions) {
-    collisions->finish();
-    collision_writer->write(collisions->take_finished());
-  }
+  finish_outputs();
   if (statistics.samples() == 0) warnings.push_back("no contact statistics sampled: output.statistics_start is after the end");
   if (const auto w = thread_wait_warning(sim.thread_waits(), sim.settings().balance_threads_by_time)) warnings.push_back(*w);
   return summary("");
