@@ -15,6 +15,25 @@ option(DEM_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(DEM_USE_OPENMP "Run the step on several threads with OpenMP (when the compiler has it)" ON)
 option(DEM_NATIVE_ARCH "Compile dem::core for the build machine's CPU (-march=native: the contact law's loop then uses its widest SIMD); OFF for a library that must run on other x86-64 CPUs" ON)
 
+set(DEM_SANITIZE "" CACHE STRING "Build every target with these sanitizers, -fsanitize=<list> (e.g. address,undefined): a checking build, slower; empty for none")
+
+if(DEM_SANITIZE)
+  # Checked here, so that a misspelt list fails at configure time, naming the option and its value.
+  include(CheckCXXSourceCompiles)
+  string(MAKE_C_IDENTIFIER "DEM_COMPILER_HAS_SANITIZE_${DEM_SANITIZE}" has_sanitize)
+  set(CMAKE_REQUIRED_FLAGS "-fsanitize=${DEM_SANITIZE}")
+  set(CMAKE_REQUIRED_LINK_OPTIONS "-fsanitize=${DEM_SANITIZE}")
+  check_cxx_source_compiles("int main() { return 0; }" ${has_sanitize})
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(NOT ${has_sanitize})
+    message(FATAL_ERROR "DEM_SANITIZE=${DEM_SANITIZE}: ${CMAKE_CXX_COMPILER} cannot build and link a program with -fsanitize=${DEM_SANITIZE}")
+  endif()
+  # Every finding stops the program (UBSan would otherwise print and carry on, and the test pass).
+  add_compile_options(-fsanitize=${DEM_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${DEM_SANITIZE})
+endif()
+
 include(GNUInstallDirs)
 add_subdirectory(libdem)
 if(DEM_BUILD_IO AND DEM_BUILD_APPS)

@@ -15,3 +15,11 @@ endif()
 
 # The installed CMake package, used from a separate project.
 add_subdirectory(package)
+
+# A sanitizer list the compiler cannot build with is refused at configure time, naming the option
+# and its value (a configure of this source tree, which stops before any target).
+add_test(NAME build.bad_sanitize_list_refused
+  COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR} -B ${CMAKE_CURRENT_BINARY_DIR}/bad_sanitize -G ${CMAKE_GENERATOR}
+    -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DDEM_SANITIZE=adress)
+set_tests_properties(build.bad_sanitize_list_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "DEM_SANITIZE=adress: .*cannot build and link a program with.*-fsanitize=adress")
