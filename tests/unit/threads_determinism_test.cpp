@@ -99,13 +99,12 @@ std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, 
   return sim;
 }
 
-Outcome run(int threads, Integrator integrator, int steps, bool records = true, bool balance_by_time = false,
-            std::size_t prefetch_min_particles = SimulationSettings{}.prefetch_partners_min_particles) {
-  auto sim = mill_like_scene(threads, integrator, records, balance_by_time, prefetch_min_particles);
-  for (int s = 0; s < steps; ++s) sim->step();
+/// Runs `steps` steps and returns the outcome, by stable id.
+Outcome run_steps(Simulation& sim, int steps, bool records) {
+  for (int s = 0; s < steps; ++s) sim.step();
 
   Outcome out;
-  const ParticleStore& p = sim->particles();
+  const ParticleStore& p = sim.particles();
   // By stable id: the store is reordered by the spatial sort.
   for (ParticleId id = 0; id < static_cast<ParticleId>(p.size()); ++id) {
     const std::uint32_t k = p.index_of(id);
@@ -115,12 +114,18 @@ Outcome run(int threads, Integrator integrator, int steps, bool records = true, 
     out.w.push_back(p.angular_velocity_rad_per_s[k]);
     out.f.push_back(p.force_N[k]);
   }
-  out.totals = sim->contact_totals();
-  out.rebuilds = sim->neighbours().rebuild_count();
-  out.threads_used = sim->threads_used();
-  out.inexact_sum_steps = sim->steps_with_inexact_sums();
-  if (records) out.contact_force_sum_N = test::contact_force_sum(*sim);
+  out.totals = sim.contact_totals();
+  out.rebuilds = sim.neighbours().rebuild_count();
+  out.threads_used = sim.threads_used();
+  out.inexact_sum_steps = sim.steps_with_inexact_sums();
+  if (records) out.contact_force_sum_N = test::contact_force_sum(sim);
   return out;
+}
+
+Outcome run(int threads, Integrator integrator, int steps, bool records = true, bool balance_by_time = false,
+            std::size_t prefetch_min_particles = SimulationSettings{}.prefetch_partners_min_particles) {
+  auto sim = mill_like_scene(threads, integrator, records, balance_by_time, prefetch_min_particles);
+  return run_steps(*sim, steps, records);
 }
 
 /// How a run splits its work: on how many threads, and whether by measured speed.
@@ -196,6 +201,37 @@ TEST_CASE("Threads: split by measured speed, two threads give bitwise the same r
                 balanced = run(2, Integrator::velocity_verlet, 300, true, true);
   REQUIRE(balanced.threads_used == 2);
   check_same_run(one, balanced);
+}
+
+TEST_CASE("Threads: any contested fraction gives bitwise the same run as one thread", "[simulation][threads]") {
+  // The pool either thread may take at the cut changes which share adds which item's loads:
+  // none, the default (a twentieth) and the largest allowed (half of each share's items).
+  const Outcome one = run(1, Integrator::velocity_verlet, 300);
+  REQUIRE(one.totals.pair_contacts > 500);
+  for (double fraction : {0.0, 0.5}) {
+    INFO("contested fraction " << fraction);
+    auto sim = mill_like_scene(2, Integrator::velocity_verlet);
+    sim->set_contested_items_fraction(fraction);
+    REQUIRE(sim->settings().contested_items_fraction == fraction);
+    const Outcome two = run_steps(*sim, 300, true);
+    REQUIRE(two.threads_used == 2);
+    check_same_run(one, two);
+  }
+}
+
+TEST_CASE("Threads: a contested fraction outside [0, 0.5] is refused, named with its value", "[simulation][threads]") {
+  using Catch::Matchers::Contains;
+  for (double fraction : {-0.01, 0.51, std::nan("")}) {
+    INFO(fraction);
+    SimulationSettings settings;
+    settings.contested_items_fraction = fraction;
+    CHECK_THROWS_WITH(Simulation(settings), Contains("must be in [0, 0.5]"));
+    Simulation sim(SimulationSettings{});
+    CHECK_THROWS_AS(sim.set_contested_items_fraction(fraction), InputError);
+    CHECK(sim.settings().contested_items_fraction == SimulationSettings{}.contested_items_fraction);
+  }
+  Simulation sim(SimulationSettings{});
+  CHECK_THROWS_WITH(sim.set_contested_items_fraction(0.75), Contains("contested_items_fraction = 0.750000: must be in [0, 0.5]"));
 }
 
 TEST_CASE("Threads: every particle's force and torque is the sum of its contacts' records", "[simulation][threads]") {

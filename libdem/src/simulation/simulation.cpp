@@ -115,7 +115,14 @@ Simulation::Simulation(SimulationSettings settings) : settings_(settings) {
   if (!(settings_.time_step_s > 0.0) || !std::isfinite(settings_.time_step_s))
     throw InputError("time.dt = " + std::to_string(settings_.time_step_s) + ": must be a finite value > 0 s");
   if (settings_.threads < 0) throw InputError("threads = " + std::to_string(settings_.threads) + ": must be >= 0");
+  set_contested_items_fraction(settings_.contested_items_fraction);
   has_gravity_ = settings_.gravity_m_per_s2.squaredNorm() > 0.0;
+}
+
+void Simulation::set_contested_items_fraction(double fraction) {
+  if (!(fraction >= 0.0 && fraction <= 0.5))
+    throw InputError("contested_items_fraction = " + std::to_string(fraction) + ": must be in [0, 0.5]");
+  settings_.contested_items_fraction = fraction;
 }
 
 void Simulation::add_wall(std::unique_ptr<Wall> wall) {
@@ -408,18 +415,20 @@ void Simulation::plan_work() {
   region_start_[0] = 0;
   for (int r = 1; r < shares; ++r)
     if (item_split_[r] < pair_items_) region_start_[r] = start[item_split_[r]];
-  // Around each cut, a twentieth of the items of each share on either side goes to whichever
-  // of the two threads comes first (the pass takes them from the two ends): the cut then moves
+  // Around each cut, a fraction of the items of each share on either side goes to whichever of
+  // the two threads comes first (the pass takes them from the two ends): the cut then moves
   // within the step to where the threads' actual speeds put it. The forces are exact sums, so
   // who adds an item's loads changes nothing. (A tenth: two threads 0.966 of the time without,
   // one thread 1.026; a twentieth: 0.956 and 1.018; docs/performance-history.md, "Thirteenth session".)
   contested_.assign(shares + 1, {0, 0});
   if (contested_claims_.size() < contested_.size())
     contested_claims_ = std::vector<std::atomic<std::uint64_t>>(contested_.size());
-  auto twentieth = [](std::size_t items) { return items >= 2 ? (items + 19) / 20 : 0; };  // at most half
+  auto pooled = [f = settings_.contested_items_fraction](std::size_t items) {
+    return std::min(items / 2, static_cast<std::size_t>(std::ceil(f * double(items))));
+  };
   for (int b = 1; b < shares; ++b) {
-    contested_[b] = {item_split_[b] - twentieth(item_split_[b] - item_split_[b - 1]),
-                     item_split_[b] + twentieth(item_split_[b + 1] - item_split_[b])};
+    contested_[b] = {item_split_[b] - pooled(item_split_[b] - item_split_[b - 1]),
+                     item_split_[b] + pooled(item_split_[b + 1] - item_split_[b])};
     contested_claims_[b].store(0, std::memory_order_relaxed);
   }
 

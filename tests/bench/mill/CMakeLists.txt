@@ -22,4 +22,15 @@ add_test(NAME mill_bench.speedup_blocks_needs_threads
          COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 1 --steps 40
                  --speedup-blocks 10)
 set_tests_properties(mill_bench.speedup_blocks_needs_threads PROPERTIES
-                     PASS_REGULAR_EXPRESSION "--speedup-blocks needs --threads T with T >= 2")
+                     PASS_REGULAR_EXPRESSION "--speedup-blocks and --contested-blocks need --threads T with T >= 2")
+# The same pairs of blocks on 2 threads, the default contested fraction against --contested 0.
+add_test(NAME mill_bench.contested_blocks
+         COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 2 --steps 41
+                 --contested-blocks 10 --contested 0)
+set_tests_properties(mill_bench.contested_blocks PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"contested_fraction\": 0,.*\"contested_blocks\": 10, \"block_pairs\": 2, \"threads_used\": 2, \"default_contested_fraction\": 0.05, \"contested_ratio_median\": [0-9].*\"machine_handoff_ns_median\": [0-9]")
+add_test(NAME mill_bench.contested_blocks_needs_fraction
+         COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 2 --steps 40
+                 --contested-blocks 10)
+set_tests_properties(mill_bench.contested_blocks_needs_fraction PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--contested-blocks needs --contested F")

@@ -3,7 +3,8 @@
 //
 //   dem_mill_bench SCENE.json [--set key.path=value ...] [--threads T] [--steps N]
 //                  [--split-at STEP] [--state FILE] [--write-state FILE] [--driver DIR]
-//                  [--contact-records] [--balance-by-time] [--speedup-blocks B]
+//                  [--contact-records] [--balance-by-time] [--contested F]
+//                  [--speedup-blocks B] [--contested-blocks B]
 //
 // --threads T     threads of the step (default: OpenMP's default, OMP_NUM_THREADS)
 // --steps N       steps to run (default: the scene's duration / dt)
@@ -21,6 +22,8 @@
 //                 none, as nothing reads them
 // --balance-by-time  split the force pass by the threads' measured speed
 //                 (SimulationSettings::balance_threads_by_time; the same run, bitwise)
+// --contested F   the fraction of each share's pair items next to a cut that either thread may
+//                 take (SimulationSettings::contested_items_fraction; the same run, bitwise)
 // --speedup-blocks B  the speed-up of --threads T over one thread within this one run: blocks of
 //                 B steps on 1 and on T threads in turn (pairs, the order swapped from pair to
 //                 pair), after one untimed step (the first neighbour build), --steps in all. The
@@ -29,6 +32,9 @@
 //                 than separate runs' times. After each pair, the machine's own gain from T
 //                 threads at that moment and the cost of passing a cache line between two cores
 //                 (machine_ceiling.h), so that libdem's speed-up can be read against them.
+// --contested-blocks B  the same pairs of blocks on --threads T, one with the library's default
+//                 contested fraction and one with --contested F: contested_ratio_median is F's
+//                 time over the default's, with the machine's handoff time beside it.
 // Prints one JSON object: wall times, ns per particle-step, contacts, rebuilds, memory per ball.
 #include <algorithm>
 #include <chrono>
@@ -67,7 +73,8 @@ struct Options {
   std::vector<std::string> overrides;
   bool contact_records = false, balance_by_time = false;
   int threads = 0;
-  long long steps = -1, split_at = -1, speedup_blocks = 0;
+  double contested = -1.0;  ///< < 0: the library's default
+  long long steps = -1, split_at = -1, speedup_blocks = 0, contested_blocks = 0;
 };
 
 Options parse(int argc, char** argv) {
@@ -87,15 +94,22 @@ Options parse(int argc, char** argv) {
     else if (a == "--driver") o.driver_dir = value();
     else if (a == "--contact-records") o.contact_records = true;
     else if (a == "--balance-by-time") o.balance_by_time = true;
+    else if (a == "--contested") o.contested = std::stod(value());
     else if (a == "--speedup-blocks") o.speedup_blocks = std::stoll(value());
+    else if (a == "--contested-blocks") o.contested_blocks = std::stoll(value());
     else if (!a.empty() && a[0] == '-') throw dem::InputError("unknown option '" + a + "'");
     else if (o.scene_path.empty()) o.scene_path = a;
     else throw dem::InputError("more than one scene file given");
   }
   if (o.scene_path.empty()) throw dem::InputError("no scene file given");
   if (o.speedup_blocks < 0) throw dem::InputError("--speedup-blocks " + std::to_string(o.speedup_blocks) + ": must be > 0");
-  if (o.speedup_blocks > 0 && (o.threads < 2 || !o.driver_dir.empty() || o.split_at > 0))
-    throw dem::InputError("--speedup-blocks needs --threads T with T >= 2, and neither --driver nor --split-at");
+  if (o.contested_blocks < 0)
+    throw dem::InputError("--contested-blocks " + std::to_string(o.contested_blocks) + ": must be > 0");
+  if (o.speedup_blocks > 0 && o.contested_blocks > 0)
+    throw dem::InputError("--speedup-blocks and --contested-blocks: give one of them");
+  if ((o.speedup_blocks > 0 || o.contested_blocks > 0) && (o.threads < 2 || !o.driver_dir.empty() || o.split_at > 0))
+    throw dem::InputError("--speedup-blocks and --contested-blocks need --threads T with T >= 2, and neither --driver nor --split-at");
+  if (o.contested_blocks > 0 && o.contested < 0.0) throw dem::InputError("--contested-blocks needs --contested F");
   return o;
 }
 
@@ -119,46 +133,55 @@ int run(const Options& o) {
   if (o.threads > 0) sim.set_thread_count(o.threads);
   sim.set_keep_contact_records(o.contact_records);  // run_scene turns them on for its ledger
   sim.set_balance_threads_by_time(o.balance_by_time);
+  const double default_contested = sim.settings().contested_items_fraction;
+  if (o.contested >= 0.0) sim.set_contested_items_fraction(o.contested);
   if (!o.state_in.empty()) load_state(sim.particles(), o.state_in);
   const double dt = sim.settings().time_step_s;
   const long long steps = o.steps >= 0 ? o.steps : std::llround(scene.duration_s / dt);
   const std::size_t n = sim.particles().size();
 
-  // Block pairs of --speedup-blocks: seconds on one thread and on o.threads, and the threads used.
-  std::vector<double> one_thread_s, threads_s;
+  // Block pairs of --speedup-blocks or --contested-blocks: seconds in arm 0 (one thread; the
+  // default contested fraction) and in arm 1 (o.threads; --contested F), and the threads used.
+  const bool speedup = o.speedup_blocks > 0;
+  const long long block_steps = speedup ? o.speedup_blocks : o.contested_blocks;
+  std::vector<double> arm0_s, arm1_s;
   // The machine's gain from T threads in the same moments: one thread's time over T threads',
   // per unit of the compute kernel's work and for the memory kernel's whole work.
   std::vector<double> machine_compute_speedup, machine_memory_speedup, machine_handoff_ns;
   int threads_used = 0;
-  auto timed_block = [&](int threads) {
-    sim.set_thread_count(threads);
+  auto timed_block = [&](int arm) {
+    if (speedup) sim.set_thread_count(arm == 0 ? 1 : o.threads);
+    else sim.set_contested_items_fraction(arm == 0 ? default_contested : o.contested);
     const auto t0 = Clock::now();
-    for (long long s = 0; s < o.speedup_blocks; ++s) sim.step();
-    if (threads > 1) threads_used = std::max(threads_used, sim.threads_used());
+    for (long long s = 0; s < block_steps; ++s) sim.step();
+    if (!speedup || arm == 1) threads_used = std::max(threads_used, sim.threads_used());
     return std::chrono::duration<double>(Clock::now() - t0).count();
   };
 
   const auto start = Clock::now();
   auto split_time = start;
   double driver_observer_bytes_per_ball = 0.0, driver_loop_s = 0.0;
-  if (o.speedup_blocks > 0) {
+  if (block_steps > 0) {
     sim.step();  // the first neighbour build, outside the blocks
     const dem::bench::MachineCeiling ceiling(sim.memory_bytes());
-    for (long long pair = 0; (pair + 1) * 2 * o.speedup_blocks < steps; ++pair) {
-      const bool one_first = pair % 2 == 0;
-      const double a = timed_block(one_first ? 1 : o.threads), b = timed_block(one_first ? o.threads : 1);
-      one_thread_s.push_back(one_first ? a : b);
-      threads_s.push_back(one_first ? b : a);
-      auto ratio_of = [&](auto&& kernel_s) {  // one thread's time over T threads', in the same order as the blocks
-        const double first = kernel_s(one_first ? 1 : o.threads), second = kernel_s(one_first ? o.threads : 1);
-        return one_first ? first / second : second / first;
-      };
-      machine_compute_speedup.push_back(ratio_of([&](int t) { return ceiling.compute_s(t); }));
-      machine_memory_speedup.push_back(ratio_of([&](int t) { return ceiling.memory_s(t); }));
+    for (long long pair = 0; (pair + 1) * 2 * block_steps < steps; ++pair) {
+      const bool arm0_first = pair % 2 == 0;
+      const double a = timed_block(arm0_first ? 0 : 1), b = timed_block(arm0_first ? 1 : 0);
+      arm0_s.push_back(arm0_first ? a : b);
+      arm1_s.push_back(arm0_first ? b : a);
+      if (speedup) {
+        auto ratio_of = [&](auto&& kernel_s) {  // one thread's time over T threads', in the same order as the blocks
+          const double first = kernel_s(arm0_first ? 1 : o.threads), second = kernel_s(arm0_first ? o.threads : 1);
+          return arm0_first ? first / second : second / first;
+        };
+        machine_compute_speedup.push_back(ratio_of([&](int t) { return ceiling.compute_s(t); }));
+        machine_memory_speedup.push_back(ratio_of([&](int t) { return ceiling.memory_s(t); }));
+      }
       machine_handoff_ns.push_back(ceiling.handoff_ns());
     }
-    if (one_thread_s.empty()) throw dem::InputError("--steps must be more than 2 x --speedup-blocks");
+    if (arm0_s.empty()) throw dem::InputError("--steps must be more than 2 x the blocks' steps");
     sim.set_thread_count(o.threads);
+    sim.set_contested_items_fraction(o.contested >= 0.0 ? o.contested : default_contested);
   } else if (!o.driver_dir.empty()) {
     const nlohmann::json run = dem::io::run_scene(scene, {o.driver_dir, false})["run"];
     driver_observer_bytes_per_ball = run["memory_bytes_per_ball"]["observers"].get<double>();
@@ -178,14 +201,14 @@ int run(const Options& o) {
   const dem::ContactTotals& c = sim.contact_totals();
   std::string json = fmt::format(
       "{{\"particles\": {}, \"steps\": {}, \"threads\": {}, \"driver\": {}, \"contact_records\": {}, "
-      "\"balance_by_time\": {}, \"wall_s\": {:.6g}, "
+      "\"balance_by_time\": {}, \"contested_fraction\": {}, \"wall_s\": {:.6g}, "
       "\"ns_per_particle_step\": {:.5g}, \"particle_steps_per_s\": {:.5g}, \"neighbour_rebuilds\": {}, "
       "\"pair_candidates\": {}, \"pair_contacts\": {}, \"wall_contacts\": {}, \"library_bytes_per_ball\": {:.1f}, "
       "\"store_bytes_per_ball\": {:.1f}, \"neighbour_list_bytes_per_ball\": {:.1f}, \"peak_rss_bytes_per_ball\": {:.1f}, "
       "\"force_pass_on_threads_s\": {:.6g}, \"barrier_wait_s\": [{:.4g}], \"steps_with_inexact_force_sums\": {}",
       n, sim.step_count(), sim.thread_count(), o.driver_dir.empty() ? "false" : "true",
       sim.settings().keep_contact_records ? "true" : "false", sim.settings().balance_threads_by_time ? "true" : "false",
-      wall_s,
+      sim.settings().contested_items_fraction, wall_s,
       1e9 * wall_s / (double(n) * double(sim.step_count())), double(n) * double(sim.step_count()) / wall_s,
       sim.neighbours().rebuild_count(), sim.neighbours().pairs().size(), c.pair_contacts, c.wall_contacts,
       double(sim.memory_bytes()) / double(n), double(sim.particles().memory_bytes()) / double(n),
@@ -202,28 +225,34 @@ int run(const Options& o) {
         ", \"split_at\": {}, \"first_wall_s\": {:.6g}, \"second_wall_s\": {:.6g}, \"second_ns_per_particle_step\": {:.5g}",
         o.split_at, first_s, second_s, 1e9 * second_s / (double(n) * double(steps - o.split_at)));
   }
-  if (!one_thread_s.empty()) {
-    std::vector<double> ratio;
-    for (std::size_t k = 0; k < one_thread_s.size(); ++k) ratio.push_back(one_thread_s[k] / threads_s[k]);
+  if (!arm0_s.empty()) {
     auto quantile = [](std::vector<double> v, double q) {
       std::sort(v.begin(), v.end());
       return v[static_cast<std::size_t>(q * double(v.size() - 1) + 0.5)];
     };
-    const double per_step = 1e9 / (double(n) * double(o.speedup_blocks));
-    json += fmt::format(
-        ", \"speedup_blocks\": {}, \"block_pairs\": {}, \"threads_used\": {}, \"speedup_median\": {:.4g}, "
-        "\"speedup_q1\": {:.4g}, \"speedup_q3\": {:.4g}, \"one_thread_ns_per_particle_step_median\": {:.5g}, "
-        "\"threads_ns_per_particle_step_median\": {:.5g}, \"machine_compute_speedup_median\": {:.4g}, "
-        "\"machine_compute_speedup_q1\": {:.4g}, \"machine_compute_speedup_q3\": {:.4g}, "
-        "\"machine_memory_speedup_median\": {:.4g}, \"machine_memory_speedup_q1\": {:.4g}, "
-        "\"machine_memory_speedup_q3\": {:.4g}, \"machine_handoff_ns_median\": {:.4g}, "
-        "\"machine_handoff_ns_q1\": {:.4g}, \"machine_handoff_ns_q3\": {:.4g}",
-        o.speedup_blocks, ratio.size(), threads_used, quantile(ratio, 0.5), quantile(ratio, 0.25), quantile(ratio, 0.75),
-        per_step * quantile(one_thread_s, 0.5), per_step * quantile(threads_s, 0.5),
-        quantile(machine_compute_speedup, 0.5), quantile(machine_compute_speedup, 0.25),
-        quantile(machine_compute_speedup, 0.75), quantile(machine_memory_speedup, 0.5),
-        quantile(machine_memory_speedup, 0.25), quantile(machine_memory_speedup, 0.75),
-        quantile(machine_handoff_ns, 0.5), quantile(machine_handoff_ns, 0.25), quantile(machine_handoff_ns, 0.75));
+    auto quartiles = [&](const std::string& key, const std::vector<double>& v) {
+      return fmt::format("\"{0}_median\": {1:.4g}, \"{0}_q1\": {2:.4g}, \"{0}_q3\": {3:.4g}", key,
+                         quantile(v, 0.5), quantile(v, 0.25), quantile(v, 0.75));
+    };
+    std::vector<double> ratio;  // the speed-up (arm 0's time over arm 1's), or F's time over the default's
+    for (std::size_t k = 0; k < arm0_s.size(); ++k) ratio.push_back(speedup ? arm0_s[k] / arm1_s[k] : arm1_s[k] / arm0_s[k]);
+    const double per_step = 1e9 / (double(n) * double(block_steps));
+    json += fmt::format(", \"{}\": {}, \"block_pairs\": {}, \"threads_used\": {}, ", speedup ? "speedup_blocks" : "contested_blocks",
+                        block_steps, ratio.size(), threads_used);
+    if (speedup)
+      json += fmt::format(
+          "{}, \"one_thread_ns_per_particle_step_median\": {:.5g}, \"threads_ns_per_particle_step_median\": {:.5g}, "
+          "{}, {}, ",
+          quartiles("speedup", ratio), per_step * quantile(arm0_s, 0.5), per_step * quantile(arm1_s, 0.5),
+          quartiles("machine_compute_speedup", machine_compute_speedup),
+          quartiles("machine_memory_speedup", machine_memory_speedup));
+    else
+      json += fmt::format(
+          "\"default_contested_fraction\": {}, {}, \"default_ns_per_particle_step_median\": {:.5g}, "
+          "\"contested_ns_per_particle_step_median\": {:.5g}, ",
+          default_contested, quartiles("contested_ratio", ratio), per_step * quantile(arm0_s, 0.5),
+          per_step * quantile(arm1_s, 0.5));
+    json += quartiles("machine_handoff_ns", machine_handoff_ns);
   }
   std::cout << json << "}" << std::endl;
   return 0;

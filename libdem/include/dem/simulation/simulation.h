@@ -60,6 +60,11 @@ struct SimulationSettings {
   /// are sums on a grid, exact in any order; the work items and contact groups do not follow the
   /// split). False: the split is by estimated work.
   bool balance_threads_by_time = false;
+  /// Around each cut between two threads' shares of the force pass, this fraction of the pair
+  /// items of each share next to it (rounded up, at most half) goes to whichever of the two
+  /// threads comes first, so that the cut moves within the step to where the threads' actual
+  /// speeds put it (0: none; at most 0.5). The run is the same, bitwise, whatever the fraction.
+  double contested_items_fraction = 0.05;
   /// Reorder the store into cell order at every this many neighbour rebuilds (0: never) ...
   int spatial_sort_every_rebuilds = 10;
   /// ... when it holds at least this many particles (smaller stores fit in cache anyway).
@@ -123,6 +128,8 @@ class Simulation {
   void set_balance_threads_by_time(bool balance) { settings_.balance_threads_by_time = balance; }
   /// Takes effect at the next force evaluation (see SimulationSettings::keep_contact_records).
   void set_keep_contact_records(bool keep) { settings_.keep_contact_records = keep; }
+  /// Takes effect at the next force evaluation (see SimulationSettings::contested_items_fraction).
+  void set_contested_items_fraction(double fraction);
 
   /// Advances one step of settings().time_step_s. Throws InputError or SimulationError on a fault
   /// (no interaction for a touching pair, a wall that fails); the particles are then left part-way
