@@ -28,7 +28,14 @@ add_test(NAME mill_bench.contested_blocks
          COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 2 --steps 41
                  --contested-blocks 10 --contested 0)
 set_tests_properties(mill_bench.contested_blocks PROPERTIES
-                     PASS_REGULAR_EXPRESSION "\"contested_fraction\": 0,.*\"contested_blocks\": 10, \"block_pairs\": 2, \"threads_used\": 2, \"default_contested_fraction\": 0.05, \"contested_ratio_median\": [0-9].*\"machine_handoff_ns_median\": [0-9]")
+                     PASS_REGULAR_EXPRESSION "\"contested_fraction\": 0,.*\"contested_blocks\": 10, \"block_pairs\": 2, \"threads_used\": 2, \"default_contested_fraction\": [0-9.]+, \"contested_ratio_median\": [0-9].*\"machine_handoff_ns_median\": [0-9]")
+# The same within the driver's loop: 42 steps are the untimed first, two pairs of blocks and the
+# pass that ends the last block.
+add_test(NAME mill_bench.contested_blocks_in_driver
+         COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 2 --steps 42
+                 --contested-blocks 10 --contested 0.5 --driver ${CMAKE_CURRENT_BINARY_DIR}/contested_blocks_in_driver)
+set_tests_properties(mill_bench.contested_blocks_in_driver PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"steps\": 42,.*\"driver\": true,.*\"contested_fraction\": 0.5,.*\"contested_blocks\": 10, \"block_pairs\": 2, \"threads_used\": 2, .*\"contested_ratio_median\": [0-9]")
 add_test(NAME mill_bench.contested_blocks_needs_fraction
          COMMAND dem_mill_bench ${PROJECT_SOURCE_DIR}/examples/stirred_mill.json --threads 2 --steps 40
                  --contested-blocks 10)

@@ -34,9 +34,12 @@
 //                 (machine_ceiling.h), so that libdem's speed-up can be read against them.
 // --contested-blocks B  the same pairs of blocks on --threads T, one with the library's default
 //                 contested fraction and one with --contested F: contested_ratio_median is F's
-//                 time over the default's, with the machine's handoff time beside it.
+//                 time over the default's, with the machine's handoff time beside it. With
+//                 --driver too, the blocks are those of the driver's loop, its outputs included;
+//                 a block ends at the next step's force pass, so P pairs take 2 + 2 P B steps.
 // Prints one JSON object: wall times, ns per particle-step, contacts, rebuilds, memory per ball.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -50,6 +53,7 @@
 #include "dem/io/scene.h"
 #include "dem/io/scene_run.h"
 #include "dem/io/state_csv.h"
+#include "dem/simulation/contact_pass_observer.h"
 #include "machine_ceiling.h"
 
 namespace {
@@ -107,8 +111,9 @@ Options parse(int argc, char** argv) {
     throw dem::InputError("--contested-blocks " + std::to_string(o.contested_blocks) + ": must be > 0");
   if (o.speedup_blocks > 0 && o.contested_blocks > 0)
     throw dem::InputError("--speedup-blocks and --contested-blocks: give one of them");
-  if ((o.speedup_blocks > 0 || o.contested_blocks > 0) && (o.threads < 2 || !o.driver_dir.empty() || o.split_at > 0))
-    throw dem::InputError("--speedup-blocks and --contested-blocks need --threads T with T >= 2, and neither --driver nor --split-at");
+  if ((o.speedup_blocks > 0 || o.contested_blocks > 0) && (o.threads < 2 || o.split_at > 0))
+    throw dem::InputError("--speedup-blocks and --contested-blocks need --threads T with T >= 2, and no --split-at");
+  if (o.speedup_blocks > 0 && !o.driver_dir.empty()) throw dem::InputError("--speedup-blocks: not with --driver");
   if (o.contested_blocks > 0 && o.contested < 0.0) throw dem::InputError("--contested-blocks needs --contested F");
   return o;
 }
@@ -122,6 +127,56 @@ void load_state(dem::ParticleStore& p, const std::string& path) {
     p.angular_velocity_rad_per_s[k] = row.angular_velocity_rad_per_s;
   }
 }
+
+/// Seconds of each arm's block, pair by pair, with the machine's handoff time after each pair.
+struct BlockPairs {
+  std::vector<double> arm0_s, arm1_s, handoff_ns;
+  /// Block b's arm: the order of the two swapped from pair to pair.
+  static int arm_of(long long b) { return (b / 2) % 2 == 0 ? int(b % 2) : 1 - int(b % 2); }
+};
+
+/// --contested-blocks with --driver: the driver's loop cannot be cut into blocks from outside, so
+/// an observer of its force passes switches the fraction and times the blocks. A fraction set
+/// during a pass takes effect at the next pass's plan, so each block's is set one pass before
+/// the block begins. Block b holds the passes of steps 2 + b B to 1 + (b + 1) B (the first step,
+/// the neighbour build, is untimed); the driver's work after each step counts in its block.
+class ContestedBlocksInDriver final : public dem::ContactPassObserver {
+ public:
+  ContestedBlocksInDriver(dem::Simulation& sim, long long block_steps, std::array<double, 2> fractions,
+                          const dem::bench::MachineCeiling& ceiling, BlockPairs& pairs)
+      : sim_(sim), block_steps_(block_steps), fractions_(fractions), ceiling_(ceiling), pairs_(pairs) {}
+  void start_pass(const dem::Simulation& sim, std::size_t) override {
+    const long long k = static_cast<long long>(sim.step_count());  // the pass of step k + 1
+    if (k >= 1 && (k - 1) % block_steps_ == 0 && k != last_boundary_) {
+      last_boundary_ = k;
+      const long long b = (k - 1) / block_steps_;  // block b begins, block b - 1 ends
+      if (b >= 1) {
+        const double block_s = std::chrono::duration<double>(Clock::now() - block_start_).count();
+        if ((b - 1) % 2 == 0) {
+          first_of_pair_s_ = block_s;
+        } else {
+          const bool arm0_first = BlockPairs::arm_of(b - 2) == 0;
+          pairs_.arm0_s.push_back(arm0_first ? first_of_pair_s_ : block_s);
+          pairs_.arm1_s.push_back(arm0_first ? block_s : first_of_pair_s_);
+          pairs_.handoff_ns.push_back(ceiling_.handoff_ns());  // outside the blocks
+        }
+      }
+      block_start_ = Clock::now();
+    }
+    if (k % block_steps_ == 0) sim_.set_contested_items_fraction(fractions_[BlockPairs::arm_of(k / block_steps_)]);
+  }
+  void observe_group(const dem::Simulation&, const dem::ObservedContactGroup&) override {}
+
+ private:
+  dem::Simulation& sim_;
+  long long block_steps_;
+  std::array<double, 2> fractions_;
+  const dem::bench::MachineCeiling& ceiling_;
+  BlockPairs& pairs_;
+  long long last_boundary_ = 0;
+  Clock::time_point block_start_;
+  double first_of_pair_s_ = 0.0;
+};
 
 int run(const Options& o) {
   nlohmann::json scene_json = dem::io::read_json_file(o.scene_path);
@@ -144,10 +199,10 @@ int run(const Options& o) {
   // default contested fraction) and in arm 1 (o.threads; --contested F), and the threads used.
   const bool speedup = o.speedup_blocks > 0;
   const long long block_steps = speedup ? o.speedup_blocks : o.contested_blocks;
-  std::vector<double> arm0_s, arm1_s;
+  BlockPairs pairs;
   // The machine's gain from T threads in the same moments: one thread's time over T threads',
   // per unit of the compute kernel's work and for the memory kernel's whole work.
-  std::vector<double> machine_compute_speedup, machine_memory_speedup, machine_handoff_ns;
+  std::vector<double> machine_compute_speedup, machine_memory_speedup;
   int threads_used = 0;
   auto timed_block = [&](int arm) {
     if (speedup) sim.set_thread_count(arm == 0 ? 1 : o.threads);
@@ -161,14 +216,27 @@ int run(const Options& o) {
   const auto start = Clock::now();
   auto split_time = start;
   double driver_observer_bytes_per_ball = 0.0, driver_loop_s = 0.0;
-  if (block_steps > 0) {
+  auto run_driver = [&] {
+    const nlohmann::json run = dem::io::run_scene(scene, {o.driver_dir, false})["run"];
+    driver_observer_bytes_per_ball = run["memory_bytes_per_ball"]["observers"].get<double>();
+    driver_loop_s = run["loop_wall_time_s"].get<double>();
+  };
+  if (block_steps > 0 && !o.driver_dir.empty()) {
+    const dem::bench::MachineCeiling ceiling(sim.memory_bytes());
+    ContestedBlocksInDriver blocks(sim, block_steps, {default_contested, o.contested}, ceiling, pairs);
+    const dem::ScopedContactObserver observed(sim, blocks);
+    run_driver();
+    threads_used = sim.threads_used();
+    if (pairs.arm0_s.empty()) throw dem::InputError("--steps must be more than 1 + 2 x the blocks' steps");
+    sim.set_contested_items_fraction(o.contested);
+  } else if (block_steps > 0) {
     sim.step();  // the first neighbour build, outside the blocks
     const dem::bench::MachineCeiling ceiling(sim.memory_bytes());
     for (long long pair = 0; (pair + 1) * 2 * block_steps < steps; ++pair) {
-      const bool arm0_first = pair % 2 == 0;
+      const bool arm0_first = BlockPairs::arm_of(2 * pair) == 0;
       const double a = timed_block(arm0_first ? 0 : 1), b = timed_block(arm0_first ? 1 : 0);
-      arm0_s.push_back(arm0_first ? a : b);
-      arm1_s.push_back(arm0_first ? b : a);
+      pairs.arm0_s.push_back(arm0_first ? a : b);
+      pairs.arm1_s.push_back(arm0_first ? b : a);
       if (speedup) {
         auto ratio_of = [&](auto&& kernel_s) {  // one thread's time over T threads', in the same order as the blocks
           const double first = kernel_s(arm0_first ? 1 : o.threads), second = kernel_s(arm0_first ? o.threads : 1);
@@ -177,15 +245,13 @@ int run(const Options& o) {
         machine_compute_speedup.push_back(ratio_of([&](int t) { return ceiling.compute_s(t); }));
         machine_memory_speedup.push_back(ratio_of([&](int t) { return ceiling.memory_s(t); }));
       }
-      machine_handoff_ns.push_back(ceiling.handoff_ns());
+      pairs.handoff_ns.push_back(ceiling.handoff_ns());
     }
-    if (arm0_s.empty()) throw dem::InputError("--steps must be more than 2 x the blocks' steps");
+    if (pairs.arm0_s.empty()) throw dem::InputError("--steps must be more than 2 x the blocks' steps");
     sim.set_thread_count(o.threads);
     sim.set_contested_items_fraction(o.contested >= 0.0 ? o.contested : default_contested);
   } else if (!o.driver_dir.empty()) {
-    const nlohmann::json run = dem::io::run_scene(scene, {o.driver_dir, false})["run"];
-    driver_observer_bytes_per_ball = run["memory_bytes_per_ball"]["observers"].get<double>();
-    driver_loop_s = run["loop_wall_time_s"].get<double>();
+    run_driver();
   } else {
     for (long long s = 1; s <= steps; ++s) {
       sim.step();
@@ -225,7 +291,7 @@ int run(const Options& o) {
         ", \"split_at\": {}, \"first_wall_s\": {:.6g}, \"second_wall_s\": {:.6g}, \"second_ns_per_particle_step\": {:.5g}",
         o.split_at, first_s, second_s, 1e9 * second_s / (double(n) * double(steps - o.split_at)));
   }
-  if (!arm0_s.empty()) {
+  if (!pairs.arm0_s.empty()) {
     auto quantile = [](std::vector<double> v, double q) {
       std::sort(v.begin(), v.end());
       return v[static_cast<std::size_t>(q * double(v.size() - 1) + 0.5)];
@@ -235,6 +301,7 @@ int run(const Options& o) {
                          quantile(v, 0.5), quantile(v, 0.25), quantile(v, 0.75));
     };
     std::vector<double> ratio;  // the speed-up (arm 0's time over arm 1's), or F's time over the default's
+    const std::vector<double>&arm0_s = pairs.arm0_s, &arm1_s = pairs.arm1_s;
     for (std::size_t k = 0; k < arm0_s.size(); ++k) ratio.push_back(speedup ? arm0_s[k] / arm1_s[k] : arm1_s[k] / arm0_s[k]);
     const double per_step = 1e9 / (double(n) * double(block_steps));
     json += fmt::format(", \"{}\": {}, \"block_pairs\": {}, \"threads_used\": {}, ", speedup ? "speedup_blocks" : "contested_blocks",
@@ -252,7 +319,7 @@ int run(const Options& o) {
           "\"contested_ns_per_particle_step_median\": {:.5g}, ",
           default_contested, quartiles("contested_ratio", ratio), per_step * quantile(arm0_s, 0.5),
           per_step * quantile(arm1_s, 0.5));
-    json += quartiles("machine_handoff_ns", machine_handoff_ns);
+    json += quartiles("machine_handoff_ns", pairs.handoff_ns);
   }
   std::cout << json << "}" << std::endl;
   return 0;
