@@ -419,7 +419,10 @@ void Simulation::plan_work() {
   // the two threads comes first (the pass takes them from the two ends): the cut then moves
   // within the step to where the threads' actual speeds put it. The forces are exact sums, so
   // who adds an item's loads changes nothing. (A tenth: two threads 0.966 of the time without,
-  // one thread 1.026; a twentieth: 0.956 and 1.018; docs/performance-history.md, "Thirteenth session".)
+  // one thread 1.026; a twentieth: 0.956 and 1.018; docs/performance-history.md, "Thirteenth session".
+  // None against a twentieth within one run, medians by law: 0.967-0.990 of the time while the
+  // cores hand lines over slowly, 0.994-1.005 while fast, 1.011-1.038 while the whole machine
+  // runs slow; "Thirty-fourth session".)
   contested_.assign(shares + 1, {0, 0});
   if (contested_claims_.size() < contested_.size())
     contested_claims_ = std::vector<std::atomic<std::uint64_t>>(contested_.size());
