@@ -249,7 +249,7 @@ int run(const Options& o) {
     }
     if (pairs.arm0_s.empty()) throw dem::InputError("--steps must be more than 2 x the blocks' steps");
     sim.set_thread_count(o.threads);
-    sim.set_contested_items_fraction(o.contested >= 0.0 ? o.contested : default_contested);
+    if (!speedup) sim.set_contested_items_fraction(o.contested);
   } else if (!o.driver_dir.empty()) {
     run_driver();
   } else {
