@@ -205,7 +205,7 @@ TEST_CASE("Threads: split by measured speed, two threads give bitwise the same r
 
 TEST_CASE("Threads: any contested fraction gives bitwise the same run as one thread", "[simulation][threads]") {
   // The pool either thread may take at the cut changes which share adds which item's loads:
-  // none, the default (a twentieth) and the largest allowed (half of each share's items).
+  // none and the largest allowed (half of each share's items); the default's run is the first test's.
   const Outcome one = run(1, Integrator::velocity_verlet, 300);
   REQUIRE(one.totals.pair_contacts > 500);
   for (double fraction : {0.0, 0.5}) {
