@@ -13,3 +13,18 @@ endforeach()
 set_tests_properties(package.install PROPERTIES FIXTURES_SETUP dem_install)
 set_tests_properties(package.link_libdem package.custom_contact PROPERTIES FIXTURES_REQUIRED dem_install)
 set_tests_properties(package.install package.link_libdem package.custom_contact PROPERTIES LABELS package TIMEOUT 600)
+
+# The same library built by Clang, when the machine has it (with GCC as the main compiler), linked
+# by link_libdem built by Clang: compilers differ in what they instantiate and accept.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  find_program(DEM_CLANG_COMPILER NAMES clang++ clang++-19 clang++-16 clang++-15 clang++-14
+    DOC "Clang for the package.clang test (not found: the test is not registered)")
+endif()
+if(DEM_CLANG_COMPILER)
+  add_test(NAME package.clang
+    COMMAND ${CMAKE_COMMAND} ${DEM_PACKAGE_TEST_ARGS} -DCLANG_COMPILER=${DEM_CLANG_COMPILER} -DSTEP=clang
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+  set_tests_properties(package.clang PROPERTIES LABELS package TIMEOUT 600)
+elseif(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(STATUS "No clang++ found: the test package.clang is not registered")
+endif()

@@ -3,7 +3,10 @@
 #   STEP=link_libdem     build examples/link_libdem against it with nlohmann-json and fmt hidden;
 #                        its rebound speed must be restitution x impact speed within 1%
 #   STEP=custom_contact  build examples/custom_contact on its own against it and run its program
+#   STEP=clang           build and install dem::core from SOURCE_DIR with CLANG_COMPILER into
+#                        WORK_DIR/clang, then link_libdem's build and check with it there
 # Inputs: SOURCE_DIR BUILD_DIR WORK_DIR CONFIG GENERATOR MAKE_PROGRAM CXX_COMPILER HAS_IO
+#         (CLANG_COMPILER for STEP=clang)
 cmake_minimum_required(VERSION 3.25)
 set(prefix "${WORK_DIR}/prefix")
 if(CONFIG)
@@ -61,6 +64,27 @@ function(printed key out)
   set(${out} ${micro} PARENT_SCOPE)
 endfunction()
 
+# Builds examples/link_libdem against the prefix, with nlohmann-json and fmt hidden, and runs it:
+# its rebound speed must be restitution x impact speed within 1%.
+function(link_libdem_rebounds)
+  build_example(link_libdem -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DCMAKE_DISABLE_FIND_PACKAGE_fmt=ON)
+  example_program(link_libdem two_ball_impact)
+  run("${program_path}")
+  message(STATUS "${run_output}")
+  printed(impact_speed_m_per_s impact)
+  printed(restitution restitution)
+  printed(rebound_speed_m_per_s rebound)
+  math(EXPR expected "${restitution} * ${impact} / 1000000")
+  math(EXPR error "${rebound} - ${expected}")
+  if(error LESS 0)
+    math(EXPR error "-${error}")
+  endif()
+  math(EXPR tolerance "${expected} / 100")
+  if(expected LESS_EQUAL 0 OR error GREATER tolerance)
+    message(FATAL_ERROR "rebound speed ${rebound} um/s is not restitution x impact speed = ${expected} um/s within 1%")
+  endif()
+endfunction()
+
 if(STEP STREQUAL "install")
   file(REMOVE_RECURSE "${prefix}")
   run("${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}" ${config_args})
@@ -86,22 +110,21 @@ if(STEP STREQUAL "install")
   message(STATUS "installed into ${prefix} (io: ${HAS_IO})")
 
 elseif(STEP STREQUAL "link_libdem")
-  build_example(link_libdem -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DCMAKE_DISABLE_FIND_PACKAGE_fmt=ON)
-  example_program(link_libdem two_ball_impact)
-  run("${program_path}")
-  message(STATUS "${run_output}")
-  printed(impact_speed_m_per_s impact)
-  printed(restitution restitution)
-  printed(rebound_speed_m_per_s rebound)
-  math(EXPR expected "${restitution} * ${impact} / 1000000")
-  math(EXPR error "${rebound} - ${expected}")
-  if(error LESS 0)
-    math(EXPR error "-${error}")
-  endif()
-  math(EXPR tolerance "${expected} / 100")
-  if(expected LESS_EQUAL 0 OR error GREATER tolerance)
-    message(FATAL_ERROR "rebound speed ${rebound} um/s is not restitution x impact speed = ${expected} um/s within 1%")
-  endif()
+  link_libdem_rebounds()
+
+elseif(STEP STREQUAL "clang")
+  # Its own work dir and prefix, so that it may run beside the other steps.
+  set(WORK_DIR "${WORK_DIR}/clang")
+  set(prefix "${WORK_DIR}/prefix")
+  set(CXX_COMPILER "${CLANG_COMPILER}")
+  set(dir "${WORK_DIR}/build")
+  file(REMOVE_RECURSE "${WORK_DIR}")
+  run("${CMAKE_COMMAND}" -S "${SOURCE_DIR}" -B "${dir}" -G "${GENERATOR}"
+    "-DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM}" "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_BUILD_TYPE=${CONFIG}"
+    -DDEM_BUILD_IO=OFF -DDEM_BUILD_APPS=OFF -DDEM_BUILD_TESTS=OFF -DDEM_BUILD_BENCHMARKS=OFF)
+  run("${CMAKE_COMMAND}" --build "${dir}" ${config_args} -j 2)
+  run("${CMAKE_COMMAND}" --install "${dir}" --prefix "${prefix}" ${config_args})
+  link_libdem_rebounds()
 
 elseif(STEP STREQUAL "custom_contact")
   # Its Catch2 tests run in the main build; here only the stand-alone build and the program.

@@ -829,12 +829,6 @@ void Simulation::keep_used_histories() {
   neighbours_->keep_history(springs, normal_histories);
 }
 
-Simulation::GatherPairs Simulation::gather_pairs_for(const NeighbourList& list) const {
-  return list.pair_histories().with_layout([](auto spring, auto normal) -> GatherPairs {
-    return &Simulation::gather_pair_contacts<decltype(spring)::value, decltype(normal)::value>;
-  });
-}
-
 template <bool Spring, bool Normal>
 void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, ThreadState& state) {
   const ParticleStore& p = particles_;
@@ -928,6 +922,14 @@ void Simulation::gather_pair_contacts(std::size_t item, ForceShare& share, Threa
   histories.renew(item, touch.data(), count);
   for (std::size_t m = 0; m < count; ++m)
     if (interaction[m] < 0) histories.set_history_kept<Spring, Normal>(item, m, ContactHistory{});
+}
+
+// After gather_pair_contacts' definition: clang 14 leaves the four layouts uninstantiated (an
+// undefined reference at link time) when the generic lambda below comes before it.
+Simulation::GatherPairs Simulation::gather_pairs_for(const NeighbourList& list) const {
+  return list.pair_histories().with_layout([](auto spring, auto normal) -> GatherPairs {
+    return &Simulation::gather_pair_contacts<decltype(spring)::value, decltype(normal)::value>;
+  });
 }
 
 // The operations and their order are those of the contact-by-contact build it replaced (and
