@@ -38,6 +38,22 @@ if(DEM_USE_OPENMP)
     message(STATUS "OpenMP not found: dem::core runs the step on one thread")
   endif()
 endif()
+if(DEM_SANITIZE MATCHES "(^|,)thread(,|$)" AND DEM_USE_OPENMP AND OpenMP_CXX_FOUND)
+  # ThreadSanitizer sees an OpenMP runtime's barriers only through LLVM's libomp and its Archer
+  # tool, which libomp loads from its own folder; with GCC's libgomp it reads each barrier as races.
+  if(OpenMP_omp_LIBRARY)
+    get_filename_component(dem_omp_dir "${OpenMP_omp_LIBRARY}" DIRECTORY)
+    find_library(DEM_ARCHER_LIBRARY archer HINTS "${dem_omp_dir}" NO_DEFAULT_PATH)
+  endif()
+  if(NOT DEM_ARCHER_LIBRARY)
+    message(FATAL_ERROR "DEM_SANITIZE=${DEM_SANITIZE}: ThreadSanitizer needs LLVM's OpenMP runtime "
+      "with its Archer tool (libarcher.so beside libomp.so), and ${CMAKE_CXX_COMPILER} uses "
+      "'${OpenMP_CXX_LIB_NAMES}': configure with CXX=clang++-14 (Debian: clang-14 libomp-14-dev), "
+      "or with -DDEM_USE_OPENMP=OFF")
+  endif()
+  message(STATUS "ThreadSanitizer with ${DEM_ARCHER_LIBRARY}: run the programs with "
+    "TSAN_OPTIONS=ignore_noninstrumented_modules=1")
+endif()
 if(DEM_SANITIZE)
   # A sanitized static dem_core needs the sanitizers' runtime wherever it is linked, installed too.
   target_link_options(dem_core INTERFACE -fsanitize=${DEM_SANITIZE})
