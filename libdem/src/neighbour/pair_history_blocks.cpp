@@ -93,10 +93,14 @@ void PairHistoryBlocks::settle(std::size_t b) {
 void PairHistoryBlocks::prefetch_head(std::size_t b) const {
   constexpr std::size_t line_bytes = 64, candidate_lines = 2, history_lines = 8;
   const Block& block = blocks_[b];
+  // Within the arrays only: an address past an array's end, or off an empty one's null, is
+  // undefined behaviour (Clang's UBSan caught the null offset).
   const auto* candidates = reinterpret_cast<const char*>(block.candidate.data());
   const auto* values = reinterpret_cast<const char*>(block.values.data());
-  for (std::size_t k = 0; k < candidate_lines; ++k) __builtin_prefetch(candidates + k * line_bytes);
-  for (std::size_t k = 0; k < history_lines; ++k) __builtin_prefetch(values + k * line_bytes, 1);
+  const std::size_t candidate_bytes = std::min(candidate_lines * line_bytes, block.candidate.size() * sizeof(std::uint32_t));
+  const std::size_t value_bytes = std::min(history_lines * line_bytes, block.values.size() * sizeof(double));
+  for (std::size_t at = 0; at < candidate_bytes; at += line_bytes) __builtin_prefetch(candidates + at);
+  for (std::size_t at = 0; at < value_bytes; at += line_bytes) __builtin_prefetch(values + at, 1);
 }
 
 void PairHistoryBlocks::store(std::size_t b, const ContactColumns& batch, std::span<const std::uint32_t> records) {
