@@ -13,6 +13,7 @@ option(DEM_BUILD_APPS "Build the dem driver app" ON)
 option(DEM_BUILD_TESTS "Build the tests" ON)
 option(DEM_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(DEM_USE_OPENMP "Run the step on several threads with OpenMP (when the compiler has it)" ON)
+option(DEM_BUILD_FUZZERS "Build tests/fuzz (libFuzzer; needs Clang): every target then gets the fuzzer's coverage instrumentation" OFF)
 option(DEM_NATIVE_ARCH "Compile dem::core for the build machine's CPU (-march=native: the contact law's loop then uses its widest SIMD); OFF for a library that must run on other x86-64 CPUs" ON)
 
 set(DEM_SANITIZE "" CACHE STRING "Build every target with these sanitizers, -fsanitize=<list> (e.g. address,undefined): a checking build, slower; empty for none")
@@ -34,6 +35,14 @@ if(DEM_SANITIZE)
   add_link_options(-fsanitize=${DEM_SANITIZE})
 endif()
 
+if(DEM_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DEM_BUILD_FUZZERS=ON: libFuzzer comes with Clang, and the compiler is "
+      "${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}): configure with CXX=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 include(GNUInstallDirs)
 add_subdirectory(libdem)
 if(DEM_BUILD_IO AND DEM_BUILD_APPS)
@@ -51,6 +60,9 @@ if(DEM_BUILD_BENCHMARKS)
   if(TARGET dem_io)
     add_subdirectory(tests/bench/mill)  # the mill benchmark needs only dem::io
   endif()
+endif()
+if(DEM_BUILD_FUZZERS AND TARGET dem_io)
+  add_subdirectory(tests/fuzz)
 endif()
 add_subdirectory(examples)
 
