@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "dem/core/error.h"
 #include "dem/io/scene.h"
 #include "dem/neighbour/pair_search.h"
 
@@ -14,7 +15,35 @@ using namespace dem;
 
 namespace {
 io::Scene mill() { return io::build_scene(io::read_json_file(DEM_SOURCE_DIR "/examples/stirred_mill.json")); }
+
+/// The message build_scene throws for the mill example with `assignment` applied.
+std::string mill_error_after(const std::string& assignment) {
+  nlohmann::json scene = io::read_json_file(DEM_SOURCE_DIR "/examples/stirred_mill.json");
+  io::apply_override(scene, assignment);
+  try {
+    io::build_scene(scene, io::StabilityPolicy::report);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
 }  // namespace
+
+TEST_CASE("Mill example: a stirrer ball that starts across a wall is refused and named before any check", "[io][mill]") {
+  using Catch::Matchers::Contains;
+  // Blade 0's first ball is centred at x = -39 mm, z = 9 mm, 12 mm inside the pot of radius 51 mm.
+  CHECK_THAT(mill_error_after("stirrer.ball_radius=1.0015"),
+             Contains("stirrer.ball_radius = 1.0015: ball 0 of stirrer.blades[0], centred at (-0.039, 0, 0.009) m, "
+                      "reaches 0.9895 m across wall 'pot' at the start"));
+  // 40 balls along: the arm reaches 19.5 x 3 mm = 58.5 mm from the axis, 7.5 mm beyond the pot.
+  CHECK_THAT(mill_error_after("stirrer.blades.2.balls_along=40"),
+             Contains("ball 0 of stirrer.blades[2], centred at (-0.0585, 0, 0.045) m, reaches 0.009 m across wall 'pot'"));
+  // The lowest row 3 mm below a centre at 4 mm: 1.5 mm above the bottom, 0.5 mm across it.
+  CHECK_THAT(mill_error_after("stirrer.blades.0.centre_height=0.004"),
+             Contains("ball 0 of stirrer.blades[0], centred at (-0.039, 0, 0.001) m, reaches 0.0005 m across wall 'bottom'"));
+  // Touching a wall is allowed: the lowest row's balls then rest on the bottom.
+  CHECK(mill_error_after("stirrer.blades.0.centre_height=0.0045") == "(no error)");
+}
 
 TEST_CASE("Mill example: the case's blades, charge and contact law", "[io][mill]") {
   io::Scene scene = mill();

@@ -1,8 +1,11 @@
 #include "dem/io/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <optional>
+
+#include <fmt/format.h>
 
 #include "dem/contact/contact_law_registry.h"
 #include "dem/core/error.h"
@@ -73,6 +76,9 @@ struct Builder {
   Scene scene;
   Simulation* sim = nullptr;
   std::vector<Vec3> prescribed_centres;  // obstacles for generators
+  // The stirrer's balls: prescribed_centres[blade_first_ball[b], next blade's) is blade b's.
+  double stirrer_ball_radius_m = 0.0;
+  std::vector<std::size_t> blade_first_ball;
 
   int material(JsonReader& r, const std::string& key) {
     const std::string name = r.string(key);
@@ -190,6 +196,7 @@ struct Builder {
     scene.stirrer_name = r.string("name", "stirrer");
     const int mat = material(r, "material");
     const double radius = r.positive("ball_radius");
+    stirrer_ball_radius_m = radius;
     const Vec3 axis_point = r.vector3("axis_point", Vec3::Zero());
     RotationSchedule schedule{r.number("rpm"), r.positive("ramp_time", 0.0, true)};
     const double density = sim->interactions().materials()[mat].density_kg_per_m3;
@@ -203,6 +210,7 @@ struct Builder {
       blade.rows = static_cast<int>(br.integer("rows", 3));
       blade.pitch_m = br.positive("pitch", 2.0 * radius);
       br.finish();
+      blade_first_ball.push_back(prescribed_centres.size());
       std::vector<ParticleId> ids;
       for (const Vec3& c : paddle_ball_centres(blade, axis_point)) {
         ParticleSpec s;
@@ -220,6 +228,29 @@ struct Builder {
       sim->add_motion(std::move(body));
     }
     r.finish();
+  }
+
+  // A blade passes through a wall unhindered (walls push only integrated balls), so a ball that
+  // starts across one is a mistake, most often in stirrer.ball_radius. Checked before the
+  // stability check, whose pair search a huge ball makes quadratic: a radius of 1 m in the
+  // reference mill had it list 145 million pairs (43 s, 3 GB) before it refused the scene.
+  void check_blades_inside_walls() const {
+    std::vector<std::uint32_t> balls(prescribed_centres.size());
+    for (std::uint32_t k = 0; k < balls.size(); ++k) balls[k] = k;
+    std::vector<WallPoint> nearest(balls.size());
+    for (const auto& wall : sim->walls()) {
+      wall->nearest_points(prescribed_centres, balls, 0.0, nearest);
+      for (std::size_t k = 0; k < balls.size(); ++k) {
+        const double across_m = stirrer_ball_radius_m - nearest[k].distance_m;
+        if (!(across_m > 1e-9 * stirrer_ball_radius_m)) continue;  // touching is allowed
+        const auto blade = std::upper_bound(blade_first_ball.begin(), blade_first_ball.end(), k) - blade_first_ball.begin() - 1;
+        const Vec3& c = prescribed_centres[k];
+        throw InputError(fmt::format(
+            "stirrer.ball_radius = {:g}: ball {} of stirrer.blades[{}], centred at ({:g}, {:g}, {:g}) m, reaches {:g} m "
+            "across wall '{}' at the start; a blade must turn inside the walls",
+            stirrer_ball_radius_m, k - blade_first_ball[blade], blade, c.x(), c.y(), c.z(), across_m, wall->name()));
+      }
+    }
   }
 
   void read_generator(json& value, const std::string& path) {
@@ -353,6 +384,7 @@ Scene build(json input, std::optional<double> time_step_s) {
     for (auto& [value, path] : root.array("generators")) b.read_generator(*value, path);
   if (root.has("walls"))
     for (auto& [value, path] : root.array("walls")) b.read_wall(*value, path);
+  b.check_blades_inside_walls();
   b.read_output(root);
   b.scene.stability.settings = read_stability_settings(root);
   root.finish();
