@@ -45,6 +45,16 @@ TEST_CASE("Mill example: a stirrer ball that starts across a wall is refused and
   CHECK(mill_error_after("stirrer.blades.0.centre_height=0.0045") == "(no error)");
 }
 
+TEST_CASE("Mill example: a lattice whose balls would overlap their neighbours is refused and named", "[io][mill]") {
+  using Catch::Matchers::Contains;
+  CHECK_THAT(mill_error_after("generators.0.radius=5.0015"),
+             Contains("generators[0].radius = 5.0015: is more than half the pitch (0.0033 m): each ball would overlap "
+                      "its lattice neighbours"));
+  CHECK_THAT(mill_error_after("generators.0.radius=0.0017"), Contains("generators[0].radius = 0.0017: is more than half"));
+  // Half the pitch: neighbours touch, which is allowed.
+  CHECK(mill_error_after("generators.0.radius=0.00165") == "(no error)");
+}
+
 TEST_CASE("Mill example: the case's blades, charge and contact law", "[io][mill]") {
   io::Scene scene = mill();
   const ParticleStore& p = scene.simulation->particles();

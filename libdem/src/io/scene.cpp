@@ -260,6 +260,12 @@ struct Builder {
     const double radius = r.positive("radius");
     LatticeFill f;
     f.pitch_m = r.positive("pitch");
+    // Wider balls would overlap their lattice neighbours, which the stability check refuses only
+    // after listing every pair of its cells, as wide as the largest ball (the fuzzer's radius of
+    // 5 m in a bed of 14,000: 351 s and 13 GB).
+    if (radius > 0.5 * f.pitch_m)
+      r.fail("radius", fmt::format("is more than half the pitch ({:g} m): each ball would overlap its lattice neighbours",
+                                   f.pitch_m));
     f.origin_m = r.vector3("origin");
     f.count = static_cast<std::size_t>(r.integer("count"));
     f.obstacle_clearance_m = r.positive("clearance_from_stirrer", 0.0, true);
