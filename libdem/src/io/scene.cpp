@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numeric>
 #include <optional>
 
 #include <fmt/format.h>
@@ -236,7 +237,7 @@ struct Builder {
   // reference mill had it list 145 million pairs (43 s, 3 GB) before it refused the scene.
   void check_blades_inside_walls() const {
     std::vector<std::uint32_t> balls(prescribed_centres.size());
-    for (std::uint32_t k = 0; k < balls.size(); ++k) balls[k] = k;
+    std::iota(balls.begin(), balls.end(), 0u);
     std::vector<WallPoint> nearest(balls.size());
     for (const auto& wall : sim->walls()) {
       wall->nearest_points(prescribed_centres, balls, 0.0, nearest);
