@@ -27,14 +27,17 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> sorted(const std::vector<In
 }
 
 /// n spheres with radii in [0.5, 2] mm, centres uniform in `box` (overlaps allowed), every
-/// fifth one prescribed; `outliers` of them scattered over a cube of 1 m instead.
-ParticleStore random_packing(unsigned seed, std::size_t n, const Vec3& box, std::size_t outliers) {
+/// fifth one prescribed; `outliers` of them scattered over a cube of 1 m instead; every
+/// `large_every`-th one (0: none) `large_radius_m` wide instead.
+ParticleStore random_packing(unsigned seed, std::size_t n, const Vec3& box, std::size_t outliers,
+                             std::size_t large_every = 0, double large_radius_m = 0.0) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   ParticleStore p;
   for (std::size_t k = 0; k < n; ++k) {
     ParticleSpec s;
     s.radius_m = 0.5e-3 + 1.5e-3 * u(rng);
+    if (large_every > 0 && k % large_every == 3) s.radius_m = large_radius_m;
     s.density_kg_per_m3 = 3600;
     const Vec3 extent = k < outliers ? Vec3(1.0, 1.0, 1.0) : box;
     s.position_m = Vec3(extent.x() * u(rng), extent.y() * u(rng), extent.z() * u(rng));
@@ -51,16 +54,26 @@ TEST_CASE("CellGrid finds exactly the brute-force pairs", "[neighbour]") {
     std::size_t n;
     Vec3 box;
     std::size_t outliers;
+    std::size_t large_every = 0;
+    double large_radius_m = 0.0;
+    bool large_outside_cells = false;
   };
+  // With far outliers the grid grows its cells past 60 mm (it holds at most 8 per ball), so balls
+  // of 20 mm stay in them.
   const Packing packings[] = {{"dense cube", 1500, {0.02, 0.02, 0.02}, 0},
                               {"flat layer", 600, {0.05, 0.05, 0.0}, 0},
                               {"cluster and far outliers (grid edge grows)", 400, {0.01, 0.01, 0.01}, 8},
-                              {"column", 400, {0.004, 0.004, 0.1}, 0}};
+                              {"column", 400, {0.004, 0.004, 0.1}, 0},
+                              {"a few balls of 8 mm", 1500, {0.03, 0.03, 0.03}, 0, 150, 8e-3, true},
+                              {"balls of 6 mm in a flat layer", 800, {0.06, 0.06, 0.0}, 0, 40, 6e-3, true},
+                              {"a ball of 1 m", 600, {0.02, 0.02, 0.02}, 0, 600, 1.0, true},
+                              {"balls of 20 mm and far outliers", 600, {0.02, 0.02, 0.02}, 8, 100, 20e-3, false}};
   CellGrid grid;
   std::vector<IndexPair> fast, reference;
   for (const Packing& packing : packings)
     for (unsigned seed : {1u, 2u, 3u}) {
-      const ParticleStore p = random_packing(seed, packing.n, packing.box, packing.outliers);
+      const ParticleStore p =
+          random_packing(seed, packing.n, packing.box, packing.outliers, packing.large_every, packing.large_radius_m);
       for (double skin : {1e-4, 1e-3}) {
         grid.find_pairs(p, skin, fast);
         find_pairs_brute_force(p, skin, reference);
@@ -69,6 +82,7 @@ TEST_CASE("CellGrid finds exactly the brute-force pairs", "[neighbour]") {
                           << r.size());
         CHECK(std::adjacent_find(f.begin(), f.end()) == f.end());  // no pair twice
         CHECK(f == r);
+        CHECK((grid.held_radius_bound_m() < packing.large_radius_m) == packing.large_outside_cells);
         // Split over threads, the same pairs in the same order (the force sums follow it).
         for (int threads : {2, 3}) {
           std::vector<IndexPair> split;
@@ -89,10 +103,79 @@ TEST_CASE("CellGrid finds exactly the brute-force pairs", "[neighbour]") {
     }
 }
 
+TEST_CASE("CellGrid sizes its cells for the many small balls, not for a few large ones", "[neighbour]") {
+  // The cost estimate of cell_radius_bound.h splits off a few large balls, and keeps balls of one
+  // size, or half of them large, in the cells.
+  const double skin = 1e-4;
+  CellGrid grid;
+  std::vector<IndexPair> pairs;
+  auto bound_after_search = [&](const ParticleStore& p) {
+    grid.find_pairs(p, skin, pairs);
+    return grid.held_radius_bound_m();
+  };
+  auto largest_radius_below = [](const ParticleStore& p, double limit_m) {
+    double largest = 0.0;
+    for (double r : p.radius_m)
+      if (r < limit_m) largest = std::max(largest, r);
+    return largest;
+  };
+  const Vec3 box(0.03, 0.03, 0.03);
+  const ParticleStore few_large = random_packing(4u, 1500, box, 0, 150, 8e-3);  // 10 balls of 8 mm
+  CHECK(bound_after_search(few_large) == largest_radius_below(few_large, 8e-3));
+  const ParticleStore one_huge = random_packing(5u, 600, box, 0, 600, 1.0);
+  CHECK(bound_after_search(one_huge) == largest_radius_below(one_huge, 1.0));
+
+  ParticleStore one_size = random_packing(6u, 1500, box, 0);
+  for (double& r : one_size.radius_m) r = 1e-3;
+  CHECK(bound_after_search(one_size) == 1e-3);
+  ParticleStore half_large = one_size;
+  for (std::size_t k = 0; k < half_large.size(); k += 2) half_large.radius_m[k] = 2e-3;
+  CHECK(bound_after_search(half_large) == 2e-3);
+  // The order puts every ball, the large ones too, into the cells of the same bound.
+  std::vector<std::uint32_t> order;
+  grid.cell_order(few_large, skin, order);
+  CHECK(grid.held_radius_bound_m() == largest_radius_below(few_large, 8e-3));
+  std::vector<std::uint32_t> seen(order);
+  std::sort(seen.begin(), seen.end());
+  std::vector<std::uint32_t> every(few_large.size());
+  std::iota(every.begin(), every.end(), 0u);
+  CHECK(seen == every);
+}
+
+TEST_CASE("The default skin is 0.4 x the largest radius of the balls the cells hold", "[neighbour]") {
+  // Balls of 1 mm on a lattice of pitch 2.5 mm (none touching), and in its place, where asked,
+  // balls of `large_radius_m`.
+  auto skin_chosen = [](double large_radius_m, std::size_t large_count, bool every_other_double) {
+    SimulationSettings settings;
+    settings.time_step_s = 1e-7;
+    auto sim = test::one_material(settings, ContactLawSpec{});
+    const double pitch = 2.5e-3;
+    std::vector<Vec3> large_at;
+    for (std::size_t k = 0; k < large_count; ++k) large_at.push_back(Vec3(0.01 + 0.02 * double(k), 0.015, 0.015));
+    for (int k = 0; k < 20 * 12 * 12; ++k) {
+      const Vec3 x(pitch * (k % 20), pitch * (k / 20 % 12), pitch * (k / 240));
+      bool clear = true;
+      for (const Vec3& c : large_at) clear = clear && (x - c).norm() > large_radius_m + 1.1e-3;
+      const double r = every_other_double && k % 2 == 0 ? 1.2e-3 : 1e-3;
+      if (clear) sim->particles().add({-1, 0, r, 3600.0, x, {}, {}});
+    }
+    for (const Vec3& c : large_at) sim->particles().add({-1, 0, large_radius_m, 3600.0, c, {}, {}});
+    sim->step();
+    return sim->neighbours().skin_m();
+  };
+  CHECK(skin_chosen(0.0, 0, false) == Approx(0.4e-3).epsilon(1e-15));
+  // Two balls of 6 mm are searched on their own: the skin follows the small balls.
+  CHECK(skin_chosen(6e-3, 2, false) == Approx(0.4e-3).epsilon(1e-15));
+  // Half the balls 1.2 mm: splitting off half the balls would cost more, so all stay in the
+  // cells and the skin follows 1.2 mm.
+  CHECK(skin_chosen(0.0, 0, true) == Approx(0.48e-3).epsilon(1e-15));
+}
+
 TEST_CASE("CellGrid's cell order runs slowest across a box's longest side, and the pairs follow it", "[neighbour]") {
-  // Balls in a box 10 times longer along one axis. Each cell's edge is at least the largest
-  // diameter plus the skin (4 mm + 1 mm here), so in layers across the long axis no particle
-  // of the order lies more than one edge behind the furthest one before it along that axis;
+  // Balls in a box 10 times longer along one axis. Each cell's edge is here at most the largest
+  // diameter plus the skin (4 mm + 1 mm; less when the largest balls are searched on their own,
+  // cell_radius_bound.h), so in layers across the long axis no particle of the order lies more
+  // than that behind the furthest one before it along that axis;
   // along a short axis (the layers of the old z-major order, for z) the order sweeps back and
   // forth over the whole box.
   const double skin = 1e-3, edge = 4e-3 + skin, long_side = 0.1, short_side = 0.01;

@@ -32,6 +32,7 @@
 #include "dem/contact/contact_law_spec.h"
 #include "dem/core/error.h"
 #include "dem/geometry/rotating_body.h"
+#include "dem/neighbour/pair_search.h"
 #include "dem/particles/prescribed_motion.h"
 #include "dem/simulation/contact_pass_observer.h"
 #include "support/accounting_scenes.h"
@@ -59,12 +60,17 @@ std::size_t differing(const Outcome& a, const Outcome& b) {
   return count;
 }
 
+/// Where mill_like_scene puts its large balls, above the blade's plane.
+const Vec3 large_ball_centres_m[] = {{0.012, 0.0, 0.02}, {-0.012, 0.0, 0.02}, {0.0, 0.014, 0.02}};
+
 /// 2,600 balls of 1.5 mm in a pot of 30 mm radius: a simple cubic lattice pressed by 1 um at
 /// every contact (and onto the floor), with random velocities and spins, around a blade of 9
-/// prescribed balls turning at 600 rpm.
+/// prescribed balls turning at 600 rpm; with large_ball_radius_m > 0, three balls of that radius
+/// in the lattice's place, moving down into it at 0.5 m/s.
 std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, bool records = true,
                                             bool balance_by_time = false,
-                                            std::size_t prefetch_min_particles = SimulationSettings{}.prefetch_partners_min_particles) {
+                                            std::size_t prefetch_min_particles = SimulationSettings{}.prefetch_partners_min_particles,
+                                            double large_ball_radius_m = 0.0) {
   ContactLawSpec law;
   law.normal.incremental = true;
   law.tangential = {TangentialModel::linear_ratio, 0.2};
@@ -93,9 +99,14 @@ std::unique_ptr<Simulation> mill_like_scene(int threads, Integrator integrator, 
     if (std::hypot(x.x(), x.y()) > 0.0285) continue;
     bool clear = true;
     for (double b : radii) clear = clear && (x - Vec3(b, 0, blade_z)).norm() > 2 * r + 5e-5;
+    if (large_ball_radius_m > 0.0)
+      for (const Vec3& c : large_ball_centres_m) clear = clear && (x - c).norm() > large_ball_radius_m + r - 1e-6;
     if (!clear) continue;
     sim->particles().add({-1, 0, r, density, x, Vec3(u(rng), u(rng), u(rng)) * 0.3, Vec3(u(rng), u(rng), u(rng)) * 50.0});
   }
+  if (large_ball_radius_m > 0.0)
+    for (const Vec3& c : large_ball_centres_m)
+      sim->particles().add({-1, 0, large_ball_radius_m, density, c, Vec3(0.0, 0.0, -0.5), Vec3(0.0, 0.0, 0.0)});
   return sim;
 }
 
@@ -177,6 +188,44 @@ TEST_CASE("Threads: the partners' data asked for ahead of the kinematics change 
     REQUIRE(plain.totals.pair_contacts > 500);
     REQUIRE(plain.rebuilds >= 3);
     check_same_run(plain, asked);
+  }
+}
+
+TEST_CASE("Threads: with three large balls searched outside the cells, 1, 2 and 3 threads give bitwise the same run",
+          "[simulation][threads]") {
+  // Balls of 6 mm among those of 1.5 mm: the cell grid sizes its cells for the small ones and
+  // searches the large ones on their own (cell_radius_bound.h), so their candidates come with
+  // the cells of their centres and reach far along the store.
+  const double large_radius_m = 6e-3;
+  auto scene = [&](int threads) {
+    return mill_like_scene(threads, Integrator::velocity_verlet, true, false,
+                           SimulationSettings{}.prefetch_partners_min_particles, large_radius_m);
+  };
+  {
+    auto sim = scene(1);
+    CellGrid grid;
+    std::vector<IndexPair> pairs;
+    grid.find_pairs(sim->particles(), sim->settings().skin_m, pairs);
+    REQUIRE(grid.held_radius_bound_m() == 1.5e-3);
+  }
+  auto one_sim = scene(1);
+  const Outcome one = run_steps(*one_sim, 300, true);
+  REQUIRE(one.totals.pair_contacts > 500);
+  REQUIRE(one.rebuilds >= 3);
+  // Each large ball lies in the bed, touching many small ones.
+  std::size_t large_contacts = 0;
+  const std::vector<double>& radius = one_sim->particles().radius_m;
+  one_sim->for_each_contact([&](const ContactRef& c, const ContactKinematics&, const ContactResult&) {
+    large_contacts += c.wall == ContactRef::no_wall && (radius[c.i] == large_radius_m || radius[c.j] == large_radius_m);
+  });
+  INFO("large contacts " << large_contacts);
+  CHECK(large_contacts > 15);
+  for (int threads : {2, 3}) {
+    INFO(threads << " threads");
+    auto sim = scene(threads);
+    const Outcome more = run_steps(*sim, 300, true);
+    REQUIRE(more.threads_used == threads);
+    check_same_run(one, more);
   }
 }
 

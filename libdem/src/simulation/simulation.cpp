@@ -18,6 +18,7 @@
 #include "dem/core/buffer_room.h"
 #include "dem/core/error.h"
 #include "dem/core/independent_iterations.h"
+#include "dem/neighbour/cell_radius_bound.h"
 #include "dem/simulation/contact_pass_observer.h"
 
 namespace dem {
@@ -171,8 +172,11 @@ void Simulation::start() {
   particles_.shrink_to_fit();  // filled ball by ball, its arrays held up to twice the room they use
   double skin = settings_.skin_m;
   if (skin <= 0.0) {
-    const double r_max = particles_.empty() ? 0.0 : *std::max_element(particles_.radius_m.begin(), particles_.radius_m.end());
-    skin = r_max > 0.0 ? 0.4 * r_max : 1e-3;
+    // 0.4 x the largest radius of the balls the cells hold: a few much larger balls, searched on
+    // their own, would otherwise widen every ball's reach (cell_radius_bound.h).
+    const double r_held =
+        particles_.empty() ? 0.0 : cell_radius_bound_m(particles_.radius_m, ball_bounds(particles_), 0.0);
+    skin = r_held > 0.0 ? 0.4 * r_held : 1e-3;
   }
   neighbours_ = std::make_unique<NeighbourList>(skin);
   pair_item_reach_rebuild_ = wall_items_rebuild_ = ~std::size_t{0};  // a new list counts its rebuilds from zero

@@ -47,7 +47,9 @@ struct SimulationSettings {
   double time_step_s = 1e-6;
   Integrator integrator = Integrator::velocity_verlet;
   Vec3 gravity_m_per_s2 = Vec3::Zero();
-  double skin_m = 0.0;  ///< neighbour skin; 0 picks 0.2 x the largest particle diameter
+  /// Neighbour skin; 0 picks 0.4 x the largest radius of the balls the cells hold (the largest
+  /// radius, unless a few much larger balls are searched on their own: cell_radius_bound.h).
+  double skin_m = 0.0;
   int threads = 0;      ///< threads of the step; 0: OpenMP's default (OMP_NUM_THREADS, else all cores)
   /// Below this much estimated work per thread the step runs on fewer threads (0: always on
   /// `threads`). The unit is one candidate pair's test: a contact counts 12, a particle 5. The
