@@ -51,10 +51,13 @@ int main(int argc, char** argv) {
   }
   try {
     const auto command = commands.find(args[0]);
-    if (command == commands.end()) throw dem::InputError("unknown command '" + args[0] + "'");
+    if (command == commands.end()) throw dem::app::UsageError("unknown command '" + args[0] + "'");
     return command->second({args.begin() + 1, args.end()});
-  } catch (const dem::InputError& e) {
+  } catch (const dem::app::UsageError& e) {
     std::fprintf(stderr, "dem: error: %s\n%s", e.what(), usage);
+    return 2;
+  } catch (const dem::InputError& e) {
+    std::fprintf(stderr, "dem: error: %s\n", e.what());
     return 2;
   } catch (const dem::SimulationError& e) {
     std::fprintf(stderr, "dem: run stopped: %s\n", e.what());

@@ -24,7 +24,7 @@ int run_command(const Arguments& args) {
       scene_args.take(args, k);
   }
   nlohmann::json scene_json = scene_args.read();
-  if (out_dir.empty()) throw InputError("no output directory given (--out DIR)");
+  if (out_dir.empty()) throw UsageError("no output directory given (--out DIR)");
   io::Scene scene = io::build_scene(std::move(scene_json));
   const nlohmann::json summary = io::run_scene(scene, {out_dir, !quiet});
   std::string line = fmt::format("dem: wrote {}", out_dir);

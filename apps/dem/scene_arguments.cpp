@@ -6,7 +6,7 @@
 namespace dem::app {
 
 const std::string& option_value(const Arguments& args, std::size_t& k) {
-  if (k + 1 >= args.size()) throw InputError(args[k] + " needs a value");
+  if (k + 1 >= args.size()) throw UsageError(args[k] + " needs a value");
   return args[++k];
 }
 
@@ -15,15 +15,15 @@ void SceneArguments::take(const Arguments& args, std::size_t& k) {
   if (a == "--set")
     overrides.push_back(option_value(args, k));
   else if (!a.empty() && a[0] == '-')
-    throw InputError("unknown option '" + a + "'");
+    throw UsageError("unknown option '" + a + "'");
   else if (scene_path.empty())
     scene_path = a;
   else
-    throw InputError("more than one scene file given ('" + scene_path + "', '" + a + "')");
+    throw UsageError("more than one scene file given ('" + scene_path + "', '" + a + "')");
 }
 
 nlohmann::json SceneArguments::read() const {
-  if (scene_path.empty()) throw InputError("no scene file given");
+  if (scene_path.empty()) throw UsageError("no scene file given");
   nlohmann::json scene = io::read_json_file(scene_path);
   for (const std::string& o : overrides) io::apply_override(scene, o);
   return scene;

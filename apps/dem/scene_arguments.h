@@ -11,7 +11,7 @@
 
 namespace dem::app {
 
-/// args[k + 1], the value of the option args[k], advancing k past it; throws InputError naming
+/// args[k + 1], the value of the option args[k], advancing k past it; throws UsageError naming
 /// the option when it has none.
 const std::string& option_value(const Arguments& args, std::size_t& k);
 
@@ -19,10 +19,11 @@ struct SceneArguments {
   std::string scene_path;
   std::vector<std::string> overrides;
 
-  /// Takes args[k] as `--set` (with its value) or as the scene file; throws InputError on any
+  /// Takes args[k] as `--set` (with its value) or as the scene file; throws UsageError on any
   /// other option or a second scene file. Call it for what the command's own options left.
   void take(const Arguments& args, std::size_t& k);
-  /// The scene file's JSON with the overrides applied; throws InputError when none was given.
+  /// The scene file's JSON with the overrides applied; throws UsageError when none was given (and
+  /// InputError on a fault in the file or an override).
   nlohmann::json read() const;
 };
 

@@ -21,10 +21,10 @@ std::vector<std::string> split_list(const std::string& flag, const std::string& 
   std::vector<std::string> items;
   std::stringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
-    if (item.empty()) throw InputError(flag + " '" + text + "': empty item in the list");
+    if (item.empty()) throw UsageError(flag + " '" + text + "': empty item in the list");
     items.push_back(item);
   }
-  if (items.empty()) throw InputError(flag + " needs at least one value");
+  if (items.empty()) throw UsageError(flag + " needs at least one value");
   return items;
 }
 
@@ -36,19 +36,19 @@ double number(const std::string& flag, const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size() || text.empty()) throw InputError(flag + " '" + text + "' is not a number");
+  if (used != text.size() || text.empty()) throw UsageError(flag + " '" + text + "' is not a number");
   return v;
 }
 
 int whole_number(const std::string& flag, const std::string& text) {
   const double v = number(flag, text);
-  if (v != std::floor(v) || v < 0 || v > 1e9) throw InputError(flag + " '" + text + "' is not a whole number");
+  if (v != std::floor(v) || v < 0 || v > 1e9) throw UsageError(flag + " '" + text + "' is not a whole number");
   return static_cast<int>(v);
 }
 
 Integrator integrator(const std::string& flag, const std::string& name) {
   const auto i = integrator_from_string(name);
-  if (!i) throw InputError(flag + " '" + name + "': expected forward_euler, symplectic_euler or velocity_verlet");
+  if (!i) throw UsageError(flag + " '" + name + "': expected forward_euler, symplectic_euler or velocity_verlet");
   return *i;
 }
 }  // namespace
@@ -75,7 +75,7 @@ int study_command(const Arguments& args) {
       settings.reference_integrator = integrator(a, option_value(args, k));
     } else if (a == "--window") {
       const auto w = split_list(a, option_value(args, k));
-      if (w.size() != 2) throw InputError("--window expects START,END in seconds");
+      if (w.size() != 2) throw UsageError("--window expects START,END in seconds");
       settings.window.start_s = number(a, w[0]);
       settings.window.end_s = number(a, w[1]);
     } else if (a == "--sample-every") {
@@ -93,9 +93,9 @@ int study_command(const Arguments& args) {
     }
   }
   nlohmann::json scene = scene_args.read();
-  if (out_dir.empty()) throw InputError("no output directory given (--out DIR)");
+  if (out_dir.empty()) throw UsageError("no output directory given (--out DIR)");
   if (scene.contains("stirrer") && settings.window.end_s == 0.0)
-    throw InputError("a mill scene needs --window START,END (seconds)");
+    throw UsageError("a mill scene needs --window START,END (seconds)");
 
   const io::StudyResult result = io::run_study(scene, settings, [&](const std::string& line) {
     if (!quiet) std::fprintf(stderr, "dem study: %s\n", line.c_str());
