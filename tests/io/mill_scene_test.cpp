@@ -16,10 +16,11 @@ using namespace dem;
 namespace {
 io::Scene mill() { return io::build_scene(io::read_json_file(DEM_SOURCE_DIR "/examples/stirred_mill.json")); }
 
-/// The message build_scene throws for the mill example with `assignment` applied.
-std::string mill_error_after(const std::string& assignment) {
+/// The message build_scene throws for the mill example with `assignment` (and `also`) applied.
+std::string mill_error_after(const std::string& assignment, const std::string& also = "") {
   nlohmann::json scene = io::read_json_file(DEM_SOURCE_DIR "/examples/stirred_mill.json");
   io::apply_override(scene, assignment);
+  if (!also.empty()) io::apply_override(scene, also);
   try {
     io::build_scene(scene, io::StabilityPolicy::report);
   } catch (const InputError& e) {
@@ -43,6 +44,27 @@ TEST_CASE("Mill example: a stirrer ball that starts across a wall is refused and
              Contains("ball 0 of stirrer.blades[0], centred at (-0.039, 0, 0.001) m, reaches 0.0005 m across wall 'bottom'"));
   // Touching a wall is allowed: the lowest row's balls then rest on the bottom.
   CHECK(mill_error_after("stirrer.blades.0.centre_height=0.0045") == "(no error)");
+}
+
+TEST_CASE("Mill example: a stirrer that turns a blade across a wall is refused, naming the turn", "[io][mill]") {
+  using Catch::Matchers::Contains;
+  // The axis 12.7 mm off the pot's, at 45 degrees: at the start the arms' ends lie 48.8 mm from
+  // the pot's axis (their balls reach 50.3 mm, inside its 51 mm), but an arm pointing away from
+  // the pot's axis reaches 12.7 + 39 + 1.5 = 53.2 mm. Blade 0's end at x > 0 turns past the line
+  // where it crosses (1.5 mm inside: cos(45 deg - turn) > 0.773) at a turn of 5.6 degrees.
+  const std::string turned = mill_error_after("stirrer.axis_point=[0.009, 0.009, 0]");
+  CHECK_THAT(turned, Contains("stirrer.blades[0]: ball 26, centred at (0.048, 0.009, 0.009) m at the start, reaches"));
+  CHECK_THAT(turned, Contains("across wall 'pot' when the stirrer has turned 5."));
+  CHECK_THAT(turned, Contains("degrees about stirrer.axis_point = (0.009, 0.009, 0); a blade must turn inside the walls"));
+  // Turning clockwise, blade 1's end at y > 0 (ball 26 again, its lowest row at 27 mm) is the
+  // first to cross, at the same turn.
+  const std::string clockwise = mill_error_after("stirrer.axis_point=[0.009, 0.009, 0]", "stirrer.rpm=-300");
+  CHECK_THAT(clockwise, Contains("stirrer.blades[1]: ball 26, centred at (0.009, 0.048, 0.027) m at the start"));
+  CHECK_THAT(clockwise, Contains("across wall 'pot' when the stirrer has turned 5."));
+  // At rest only the start counts, and there every ball is inside.
+  CHECK(mill_error_after("stirrer.axis_point=[0.009, 0.009, 0]", "stirrer.rpm=0") == "(no error)");
+  // 10 mm off the axis along x, every arm's balls stay inside at every angle (at most 50.5 mm).
+  CHECK(mill_error_after("stirrer.axis_point=[0.01, 0, 0]") == "(no error)");
 }
 
 TEST_CASE("Mill example: a lattice whose balls would overlap their neighbours is refused and named", "[io][mill]") {

@@ -79,6 +79,8 @@ struct Builder {
   std::vector<Vec3> prescribed_centres;  // obstacles for generators
   // The stirrer's balls: prescribed_centres[blade_first_ball[b], next blade's) is blade b's.
   double stirrer_ball_radius_m = 0.0;
+  Vec3 stirrer_axis_point_m = Vec3::Zero();
+  double stirrer_rpm = 0.0;
   std::vector<std::size_t> blade_first_ball;
 
   int material(JsonReader& r, const std::string& key) {
@@ -200,6 +202,8 @@ struct Builder {
     stirrer_ball_radius_m = radius;
     const Vec3 axis_point = r.vector3("axis_point", Vec3::Zero());
     RotationSchedule schedule{r.number("rpm"), r.positive("ramp_time", 0.0, true)};
+    stirrer_axis_point_m = axis_point;
+    stirrer_rpm = schedule.speed_rpm;
     const double density = sim->interactions().materials()[mat].density_kg_per_m3;
     int b = 0;
     for (auto& [value, path] : r.array("blades")) {
@@ -232,24 +236,53 @@ struct Builder {
   }
 
   // A blade passes through a wall unhindered (walls push only integrated balls), so a ball that
-  // starts across one is a mistake, most often in stirrer.ball_radius. Checked before the
-  // stability check, whose pair search a huge ball makes quadratic: a radius of 1 m in the
-  // reference mill had it list 145 million pairs (43 s, 3 GB) before it refused the scene.
+  // starts across one is a mistake, most often in stirrer.ball_radius, and so is one that turns
+  // across one (a stirrer off the pot's axis, an arm too long for it). Checked before the
+  // stability check, whose message such a scene would only confuse.
   void check_blades_inside_walls() const {
-    std::vector<std::uint32_t> balls(prescribed_centres.size());
+    const std::size_t n = prescribed_centres.size();
+    if (n == 0) return;
+    // The turn is sampled so finely that no ball moves more than a tenth of its radius from one
+    // angle to the next (at most 3,600 angles); a stirrer at rest only at its start.
+    double reach_m = 0.0;
+    for (const Vec3& c : prescribed_centres)
+      reach_m = std::max(reach_m, (c - stirrer_axis_point_m).head<2>().norm());
+    const int angles = stirrer_rpm == 0.0 ? 1
+                                          : static_cast<int>(std::clamp(
+                                                std::ceil(2.0 * M_PI * reach_m / (0.1 * stirrer_ball_radius_m)), 1.0, 3600.0));
+    std::vector<std::uint32_t> balls(n);
     std::iota(balls.begin(), balls.end(), 0u);
-    std::vector<WallPoint> nearest(balls.size());
-    for (const auto& wall : sim->walls()) {
-      wall->nearest_points(prescribed_centres, balls, 0.0, nearest);
-      for (std::size_t k = 0; k < balls.size(); ++k) {
-        const double across_m = stirrer_ball_radius_m - nearest[k].distance_m;
-        if (!(across_m > 1e-9 * stirrer_ball_radius_m)) continue;  // touching is allowed
-        const auto blade = std::upper_bound(blade_first_ball.begin(), blade_first_ball.end(), k) - blade_first_ball.begin() - 1;
-        const Vec3& c = prescribed_centres[k];
-        throw InputError(fmt::format(
-            "stirrer.ball_radius = {:g}: ball {} of stirrer.blades[{}], centred at ({:g}, {:g}, {:g}) m, reaches {:g} m "
-            "across wall '{}' at the start; a blade must turn inside the walls",
-            stirrer_ball_radius_m, k - blade_first_ball[blade], blade, c.x(), c.y(), c.z(), across_m, wall->name()));
+    std::vector<Vec3> turned(n);
+    std::vector<WallPoint> nearest(n);
+    for (int a = 0; a < angles; ++a) {
+      const double turn_rad = std::copysign(2.0 * M_PI * a / angles, stirrer_rpm);
+      const double cos_turn = std::cos(turn_rad), sin_turn = std::sin(turn_rad);
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vec3 d = prescribed_centres[k] - stirrer_axis_point_m;
+        turned[k] = stirrer_axis_point_m + Vec3(cos_turn * d.x() - sin_turn * d.y(), sin_turn * d.x() + cos_turn * d.y(), d.z());
+      }
+      for (const auto& wall : sim->walls()) {
+        wall->nearest_points(turned, balls, 0.0, nearest);
+        for (std::size_t k = 0; k < n; ++k) {
+          const double across_m = stirrer_ball_radius_m - nearest[k].distance_m;
+          if (!(across_m > 1e-9 * stirrer_ball_radius_m)) continue;  // touching is allowed
+          const auto blade =
+              std::upper_bound(blade_first_ball.begin(), blade_first_ball.end(), k) - blade_first_ball.begin() - 1;
+          const std::size_t ball = k - blade_first_ball[blade];
+          const Vec3& c = prescribed_centres[k];
+          if (a == 0)
+            throw InputError(fmt::format(
+                "stirrer.ball_radius = {:g}: ball {} of stirrer.blades[{}], centred at ({:g}, {:g}, {:g}) m, reaches {:g} "
+                "m across wall '{}' at the start; a blade must turn inside the walls",
+                stirrer_ball_radius_m, ball, blade, c.x(), c.y(), c.z(), across_m, wall->name()));
+          const Vec3& o = stirrer_axis_point_m;
+          throw InputError(fmt::format(
+              "stirrer.blades[{}]: ball {}, centred at ({:g}, {:g}, {:g}) m at the start, reaches {:g} m across wall '{}' "
+              "when the stirrer has turned {:.3g} degrees about stirrer.axis_point = ({:g}, {:g}, {:g}); a blade must turn "
+              "inside the walls",
+              blade, ball, c.x(), c.y(), c.z(), across_m, wall->name(), std::abs(turn_rad) * 180.0 / M_PI, o.x(), o.y(),
+              o.z()));
+        }
       }
     }
   }
