@@ -47,15 +47,15 @@ class CellGrid {
   /// cell: those of the large balls whose centres it holds, then those of the balls it holds.
   void find_pairs_in_cells(const ParticleStore& particles, double skin_m, std::size_t first, std::size_t last,
                            std::vector<IndexPair>& out) const;
-  /// The large balls in the order of large_by_sweep_, from the lowest coordinate along
-  /// sweep_axis_.
+  /// Lists the large balls in large_by_sweep_ by their coordinate along sweep_axis_, lowest
+  /// first, and each one's place there in sweep_rank_.
   void sort_large_for_sweep(const ParticleStore& particles);
 
   int axes_[3] = {0, 1, 2};  ///< the cells' axes, fastest to slowest
   int dims_[3] = {0, 0, 0};   ///< cells along axes_[0], axes_[1], axes_[2]
   std::vector<std::uint32_t> cell_start_, sorted_;
   double bound_radius_m_ = 0.0;   ///< the largest radius of a ball held in a cell
-  double largest_radius_m_ = 0.0;
+  double largest_radius_m_ = 0.0;  ///< of every ball, the large ones included
   Vec3 origin_m_ = Vec3::Zero();  ///< the grid's low corner
   double inverse_edge_per_m_ = 0.0;
   /// The large balls (radius > bound_radius_m_, after a bin with split_large) by cell, then
