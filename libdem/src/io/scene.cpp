@@ -256,11 +256,9 @@ struct Builder {
     std::vector<WallPoint> nearest(n);
     for (int a = 0; a < angles; ++a) {
       const double turn_rad = std::copysign(2.0 * M_PI * a / angles, stirrer_rpm);
-      const double cos_turn = std::cos(turn_rad), sin_turn = std::sin(turn_rad);
-      for (std::size_t k = 0; k < n; ++k) {
-        const Vec3 d = prescribed_centres[k] - stirrer_axis_point_m;
-        turned[k] = stirrer_axis_point_m + Vec3(cos_turn * d.x() - sin_turn * d.y(), sin_turn * d.x() + cos_turn * d.y(), d.z());
-      }
+      const Eigen::Matrix3d rotation = Eigen::AngleAxisd(turn_rad, Vec3::UnitZ()).toRotationMatrix();
+      for (std::size_t k = 0; k < n; ++k)
+        turned[k] = stirrer_axis_point_m + rotation * (prescribed_centres[k] - stirrer_axis_point_m);
       for (const auto& wall : sim->walls()) {
         wall->nearest_points(turned, balls, 0.0, nearest);
         for (std::size_t k = 0; k < n; ++k) {
