@@ -28,7 +28,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> sorted(const std::vector<In
 
 /// n spheres with radii in [0.5, 2] mm, centres uniform in `box` (overlaps allowed), every
 /// fifth one prescribed; `outliers` of them scattered over a cube of 1 m instead; every
-/// `large_every`-th one (0: none) `large_radius_m` wide instead.
+/// `large_every`-th one from the fourth (0: none) `large_radius_m` wide instead, the other balls
+/// where they would be without it.
 ParticleStore random_packing(unsigned seed, std::size_t n, const Vec3& box, std::size_t outliers,
                              std::size_t large_every = 0, double large_radius_m = 0.0) {
   std::mt19937 rng(seed);
@@ -58,8 +59,8 @@ TEST_CASE("CellGrid finds exactly the brute-force pairs", "[neighbour]") {
     double large_radius_m = 0.0;
     bool large_outside_cells = false;
   };
-  // With far outliers the grid grows its cells past 60 mm (it holds at most 8 per ball), so balls
-  // of 20 mm stay in them.
+  // With far outliers the grid grows its cells past 60 mm (it makes at most 8 cells per ball), so
+  // balls of 20 mm stay in them.
   const Packing packings[] = {{"dense cube", 1500, {0.02, 0.02, 0.02}, 0},
                               {"flat layer", 600, {0.05, 0.05, 0.0}, 0},
                               {"cluster and far outliers (grid edge grows)", 400, {0.01, 0.01, 0.01}, 8},
