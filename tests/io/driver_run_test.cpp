@@ -67,7 +67,9 @@ TEST_CASE("dem run: a head-on Hertz impact from a scene file matches the closed 
   const double mass = scene.simulation->particles().mass_kg[0];
   const HertzImpact ref = hertz_impact(0.5 * mass, 0.5 * ball_radius, effective_youngs_modulus_Pa(m, m), impact_speed);
   REQUIRE(5e-8 < ref.duration_s / 200);  // the unit test's resolution
-  io::run_scene(scene, {dir.path(), false});
+  const json summary = io::run_scene(scene, {dir.path(), false});
+  // The scene sets no skin: the summary names the default the list was built with, 0.4 radii.
+  CHECK(summary["run"]["neighbour_skin_m"].get<double>() == Approx(0.4 * ball_radius).epsilon(1e-12));
 
   const auto events = read_collisions(dir / "collisions.csv");
   REQUIRE(events.size() == 1);
@@ -107,6 +109,7 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
 
   CHECK(summary["run"]["steps"] == 2000);
   CHECK(summary["run"]["completed"] == true);
+  CHECK(summary["run"]["neighbour_skin_m"] == 0.0006);  // the scene's neighbour.skin
   CHECK(summary["run"]["threads"] == scene.simulation->threads_used());
   CHECK(summary["run"]["threads"] >= 1);
   CHECK(summary["run"]["threads"] <= scene.simulation->thread_count());
