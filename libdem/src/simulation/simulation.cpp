@@ -564,8 +564,10 @@ void Simulation::fit_share_buffers() {
     }
     // Every entry is zero (the sum zeroes what it reads), so the window may move freely.
     share.first_particle = static_cast<std::uint32_t>(first);
-    share.force_N.resize(last - first, Vec3::Zero());
-    share.torque_N_m.resize(has_torque_ ? last - first : 0, Vec3::Zero());
+    share.window_particles = static_cast<std::uint32_t>(last - first);
+    if (share.force_N.size() < last - first) share.force_N.resize(last - first, Vec3::Zero());
+    if (!has_torque_) share.torque_N_m.clear();
+    else if (share.torque_N_m.size() < last - first) share.torque_N_m.resize(last - first, Vec3::Zero());
   }
 }
 
@@ -581,8 +583,8 @@ void Simulation::plan_sums(int threads) {
       std::size_t first = region_start_[r], last = region_start_[r + 1];
       for (int s = 0; s < shares; ++s) {
         const ForceShare& other = shares_[s];
-        if (s % team == r % team || other.force_N.empty()) continue;
-        if (s < r) first = std::max<std::size_t>(first, other.first_particle + other.force_N.size());
+        if (s % team == r % team || other.window_particles == 0) continue;
+        if (s < r) first = std::max<std::size_t>(first, other.first_particle + other.window_particles);
         if (s > r) last = std::min<std::size_t>(last, other.first_particle);
       }
       runs[r] = {first, std::max(first, last)};
@@ -1151,7 +1153,7 @@ void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, 
   ForceShare* share_first = shares_.data() + shares_.size();
   ForceShare* share_last = shares_.data();
   for (ForceShare& share : shares_)
-    if (share.first_particle < last && share.first_particle + share.force_N.size() > first) {
+    if (share.first_particle < last && share.first_particle + share.window_particles > first) {
       share_first = std::min(share_first, &share);
       share_last = &share + 1;
     }
@@ -1176,7 +1178,7 @@ void Simulation::sum_forces(ThenMove then, std::size_t first, std::size_t last, 
       for (ForceShare* share_at = share_first; share_at < share_last; ++share_at) {
         ForceShare& share = *share_at;
         const std::size_t e = k - share.first_particle;  // wraps past the end below the window
-        if (e >= share.force_N.size()) continue;
+        if (e >= share.window_particles) continue;
         load += share.force_N[e];
         share.force_N[e].setZero();
         if (!torque) continue;

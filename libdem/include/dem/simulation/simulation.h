@@ -286,6 +286,10 @@ class Simulation {
   struct alignas(64) ForceShare {
     std::vector<Vec3> force_N, torque_N_m;  ///< of particles first_particle, first_particle + 1, ...
     std::uint32_t first_particle = 0;
+    /// The window's length: the particles the buffers cover this pass. The buffers only grow
+    /// (their entries past it are zero), so a window that moves with the split at every step is
+    /// not filled with zeros anew each time.
+    std::uint32_t window_particles = 0;
     /// Particles [direct_first, direct_last) of the region, which no other share reaches, take
     /// their loads in the store's force_N and torque_N_m directly, not in the buffers: the sum
     /// then reads them in place (the same additions, from zero, as in a buffer). The share
