@@ -144,6 +144,12 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
   for (const auto& b : summary["stirrer"]["blades"]) per_blade += b["mean_power_W"].get<double>();
   CHECK(per_blade == Approx(power).epsilon(1e-12));
   CHECK(summary["contacts"]["samples"].get<int>() > 0);
+  // Every blade contact of a sample lands in one radial bin of the blade profile, once.
+  const double blade_contacts = summary["contacts"]["mean_ball_blade"];
+  double in_profile = 0.0;
+  for (const auto& bin : summary["contacts"]["blade_normal_force_by_radius"]) in_profile += bin["contacts_per_sample"].get<double>();
+  CHECK(blade_contacts > 10.0);
+  CHECK(in_profile == Approx(blade_contacts).epsilon(1e-12));
   CHECK(summary["energy"]["stirrer_work_J"].get<double>() > 0.0);
 
   const CsvData ts = read_csv(dir / "timeseries.csv");

@@ -124,6 +124,33 @@ TEST_CASE("Contact statistics: samples every k-th step inside the window", "[acc
   CHECK(every_third.mean_normal_force_N() == 0.0);
 }
 
+TEST_CASE("Contact statistics: a group with blade contacts at one sample and none at the next adds them once",
+          "[accounting][statistics]") {
+  // The force pass calls no observer for a group without contacts, so the blade profile must not
+  // keep a group's blade contacts from one kept pass to the next (it did: the reference mill's
+  // profile counted 146.90 blade contacts per sample against the 146.45 counted by kind).
+  auto sim = hand_built();
+  ContactStatistics stats(exact_bins());
+  sim->add_contact_observer(stats);
+  sim->step();
+  stats.observe(*sim);
+  REQUIRE(stats.counts().ball_blade == 2);
+  // A, B, C and D lifted or pushed 1 mm clear: the pair item's one group is then empty (E's
+  // contact with the floor is a wall item's).
+  ParticleStore& p = sim->particles();
+  for (std::size_t k : {3u, 4u}) p.position_m[k].z() += 1e-3;
+  p.position_m[6].x() += 1e-3;
+  sim->step();
+  stats.observe(*sim);
+  REQUIRE(stats.samples() == 2);
+  CHECK(count_contacts(*sim).ball_blade == 0);
+  CHECK(stats.counts().ball_blade == 2);
+  CHECK(stats.counts().ball_ball == 1);
+  REQUIRE(stats.blade_normal_force());
+  CHECK(stats.blade_normal_force()->counts() == std::vector<std::uint64_t>{1, 0, 1});
+  CHECK(stats.blade_normal_force()->mean(0) == Approx(0.1).epsilon(1e-9));
+}
+
 TEST_CASE("Contact statistics: tensile contacts land in the underflow and out of the ratio",
           "[accounting][statistics]") {
   // A dashpot pulling two separating balls: F_n = k delta - c v < 0.

@@ -63,7 +63,11 @@ void ContactStatistics::start_pass(const Simulation& sim, std::size_t groups) {
   if (!keeping_) return;
   kept_pass_step_ = sim.step_count();
   groups_.resize(groups);
-  for (GroupForces& g : groups_) g.count = 0;
+  // A group without contacts is not observed in the pass: it must hold none of an earlier pass's.
+  for (GroupForces& g : groups_) {
+    g.count = 0;
+    g.blade_contacts.clear();
+  }
 }
 
 void ContactStatistics::observe_group(const Simulation& sim, const ObservedContactGroup& group) {

@@ -112,7 +112,7 @@ class ContactStatistics final : public ContactPassObserver {
   struct alignas(64) GroupForces {
     std::vector<ContactForces> contacts;  ///< [0, count) hold the pass's; kept between passes
     std::size_t count = 0;
-    std::vector<std::uint32_t> blade_contacts;  ///< the ball-blade ones among them, for the blade profile
+    std::vector<std::uint32_t> blade_contacts;  ///< the ball-blade ones among [0, count), for the blade profile
   };
   std::vector<GroupForces> groups_;
   /// A sample's sums over one group (sample), added in group order.
