@@ -274,7 +274,7 @@ void check_histories(const ParticleStore& p, const NeighbourList& list, bool spr
     if (!should || !record) continue;
     ++touching;
     const ContactHistory expected = tagged_history(p.id[c.i], p.id[c.j]);
-    const ContactHistory h = list.pair_histories().history(PairHistoryBlocks::block_of(u), *record);
+    const ContactHistory h = list.pair_histories().history(list.pair_histories().block_of(u), *record);
     CHECK(h.tangential_displacement_m == (springs ? expected.tangential_displacement_m : Vec3::Zero()));
     CHECK(h.normal_force_N == (normals ? expected.normal_force_N : 0.0));
     CHECK(h.overlap_m == (normals ? expected.overlap_m : 0.0));

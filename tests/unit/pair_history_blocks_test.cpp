@@ -16,7 +16,7 @@
 using namespace dem;
 
 namespace {
-constexpr auto block = static_cast<std::uint32_t>(PairHistoryBlocks::block_candidates);
+constexpr std::uint32_t block = 1024;  // the blocks of a short list (block_candidates_for)
 
 /// A history whose every value names the candidate it belongs to.
 ContactHistory tagged(std::uint32_t u) {
@@ -38,6 +38,7 @@ void check_tagged(const ContactHistory& h, std::uint32_t u, bool spring = true, 
 TEST_CASE("Pair histories keep each block's touching candidates in order", "[neighbour][history]") {
   PairHistoryBlocks h;
   h.reset(2 * block + 10);
+  REQUIRE(h.block_candidates() == block);
   REQUIRE(h.block_count() == 3);
   const std::vector<std::uint32_t> set_order = {7, 3, block + 5, 900, 2 * block + 9, 3, block + 1};
   for (const std::uint32_t u : set_order) h.set(u, tagged(u));
@@ -48,8 +49,8 @@ TEST_CASE("Pair histories keep each block's touching candidates in order", "[nei
   for (const std::uint32_t u : set_order) {
     const auto record = h.find(u);
     REQUIRE(record);
-    CHECK(h.touching(PairHistoryBlocks::block_of(u))[*record] == u);
-    check_tagged(h.history(PairHistoryBlocks::block_of(u), *record), u);
+    CHECK(h.touching(h.block_of(u))[*record] == u);
+    check_tagged(h.history(h.block_of(u), *record), u);
   }
   CHECK_FALSE(h.find(4));
   CHECK_FALSE(h.find(2 * block));
@@ -58,6 +59,33 @@ TEST_CASE("Pair histories keep each block's touching candidates in order", "[nei
   h.reset(2 * block + 10);
   CHECK(h.touching(0).empty());
   CHECK_FALSE(h.find(3));
+}
+
+TEST_CASE("A list of 16 blocks of 2,048 candidates or more takes blocks of 2,048, a shorter one of 1,024",
+          "[neighbour][history]") {
+  CHECK(PairHistoryBlocks::block_candidates_for(0) == 1024);
+  CHECK(PairHistoryBlocks::block_candidates_for(32767) == 1024);
+  CHECK(PairHistoryBlocks::block_candidates_for(32768) == 2048);
+  PairHistoryBlocks h;
+  h.reset(32767);
+  CHECK(h.block_candidates() == 1024);
+  CHECK(h.block_count() == 32);
+  h.reset(100000);
+  REQUIRE(h.block_candidates() == 2048);
+  CHECK(h.block_count() == 49);  // 48 whole blocks and one of 1,696
+  h.set(2 * 2048 + 7, tagged(7));
+  h.set(2047, tagged(1));
+  CHECK(h.block_of(2047) == 0);
+  CHECK(h.block_of(2 * 2048 + 7) == 2);
+  CHECK(std::vector<std::uint32_t>(h.touching(2).begin(), h.touching(2).end()) == std::vector<std::uint32_t>{2 * 2048 + 7});
+  CHECK(h.touching(0).size() == 1);
+  CHECK(h.touching(1).empty());
+  CHECK_THROWS_AS(h.find(49 * 2048), std::out_of_range);
+  // Shorter again: blocks of 1,024, empty.
+  h.reset(5000);
+  CHECK(h.block_candidates() == 1024);
+  CHECK(h.block_count() == 5);
+  CHECK_FALSE(h.find(2 * 2048 + 7));
 }
 
 TEST_CASE("A renewed block stores the batch's histories on the records named", "[neighbour][history]") {

@@ -88,8 +88,8 @@ void NeighbourList::carry_pair_histories(const ParticleStore& p, const std::vect
     std::vector<std::uint32_t> touching, kept_entry;
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < histories_.block_count(); ++b) {
-      const std::size_t first = b * PairHistoryBlocks::block_candidates;
-      const std::size_t last = std::min(pairs_.size(), first + PairHistoryBlocks::block_candidates);
+      const std::size_t first = b * histories_.block_candidates();
+      const std::size_t last = std::min(pairs_.size(), first + histories_.block_candidates());
       touching.clear();
       kept_entry.clear();
       for (std::size_t u = first; u < last; ++u) {

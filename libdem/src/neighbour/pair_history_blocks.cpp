@@ -31,7 +31,8 @@ void PairHistoryBlocks::keep(bool tangential_spring, bool normal_history) {
 }
 
 void PairHistoryBlocks::reset(std::size_t candidates) {
-  blocks_.resize((candidates + block_candidates - 1) / block_candidates);
+  block_shift_ = block_shift_for(candidates);
+  blocks_.resize((candidates + block_candidates() - 1) / block_candidates());
   for (Block& b : blocks_) {
     b.candidate.clear();
     b.values.clear();

@@ -24,9 +24,6 @@
 namespace dem {
 
 namespace {
-// Candidates per work item of the force pass: a pair item is one block of the pairs' histories,
-// which only its thread reads and writes.
-constexpr std::size_t candidates_per_item = PairHistoryBlocks::block_candidates;
 // A wall item holds the candidates of one block of this many particles (plan_work).
 constexpr std::uint32_t wall_item_particles = 1024;
 // A particle's force sum and moves cost about 5 candidate tests (plan_work's unit).
@@ -336,6 +333,8 @@ void Simulation::plan_work() {
   const std::vector<PairCandidate>& pairs = neighbours_->pairs();
   const std::size_t n = particles_.size();
   const std::size_t last_pair_items = pair_items_;  // of the last pass, whose item_totals_ are still here
+  // A pair item is one block of the pairs' histories, which only its thread reads and writes.
+  const std::size_t candidates_per_item = neighbours_->pair_histories().block_candidates();
   items_.clear();
   for (std::size_t b = 0; b < pairs.size(); b += candidates_per_item)
     items_.push_back({-1, b, std::min(pairs.size(), b + candidates_per_item)});
@@ -452,8 +451,8 @@ void Simulation::plan_work() {
 
 void Simulation::refresh_wall_items() {
   // Each wall's list (in index order) cut where it enters another block of wall_item_particles
-  // particles and after candidates_per_item candidates, all walls' items in the order of their
-  // first particle. They, and with them the contact groups of the walls and every sum over them,
+  // particles and after as many candidates as a pair item holds, all walls' items in the order of
+  // their first particle. They, and with them the contact groups of the walls and every sum over them,
   // do not depend on the split: the same on any number of threads and split by measured speed.
   // An item may reach up to a block into the next share's region, whose particles then take its
   // loads in the share's buffer (fit_share_buffers). (Cut at each region's start, as they were
@@ -461,6 +460,7 @@ void Simulation::refresh_wall_items() {
   // kept from rebuild to rebuild, nothing measurable, docs/performance-history.md, "Nineteenth session".)
   if (wall_items_rebuild_ == neighbours_->rebuild_count()) return;
   const auto& lists = neighbours_->wall_candidates();
+  const std::size_t candidates_per_item = neighbours_->pair_histories().block_candidates();
   wall_items_.clear();
   for (std::size_t w = 0; w < lists.size(); ++w)
     for (std::size_t b = 0; b < lists[w].size();) {

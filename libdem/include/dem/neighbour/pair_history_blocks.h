@@ -23,8 +23,19 @@ struct ContactColumns;
 
 class PairHistoryBlocks {
  public:
-  /// Candidates per block. The force pass's pair items are these blocks, one thread each.
-  static constexpr std::size_t block_candidates = 1024;
+  /// Candidates per block of a list of `candidates`: 2,048, or 1,024 in a list shorter than 16
+  /// blocks of 2,048. The force pass's pair items are these blocks, one thread each. An item has a
+  /// fixed cost (its sort into batches, its merge with the block, a law call per batch, an
+  /// observer call per group), and the last item of a pass sets how long one thread waits for
+  /// another. Against 1,024 throughout, in the reference mill from its dense state: 2,048 took
+  /// 0.974 and 0.967 of the driver's time on one and two threads, 0.989 and 0.999 of the bare
+  /// step's; 512 took 1.036 on two threads, 3,072 and 4,096 1.001-1.017 of 2,048's. A packing of
+  /// 2,000 balls (11,000 candidates: three items a share of two) took 1.11 on two threads with
+  /// 2,048 (docs/performance-history.md, "Thirty-eighth session"). On the length of the list
+  /// alone, so the items do not depend on the threads.
+  static std::size_t block_candidates_for(std::size_t candidates) { return std::size_t{1} << block_shift_for(candidates); }
+  /// Candidates per block of the list of the last reset.
+  std::size_t block_candidates() const { return std::size_t{1} << block_shift_; }
 
   /// Which parts of the histories are kept (the union of the scene's laws' ContactLaw::fields_used).
   /// A part not kept takes no memory and reads as zero; a part taken up again starts from zero.
@@ -42,7 +53,7 @@ class PairHistoryBlocks {
   /// Empty blocks for a list of `candidates` candidates (each keeps its room).
   void reset(std::size_t candidates);
   std::size_t block_count() const { return blocks_.size(); }
-  static std::size_t block_of(std::size_t candidate) { return candidate / block_candidates; }
+  std::size_t block_of(std::size_t candidate) const { return candidate >> block_shift_; }
 
   /// Block b's touching candidates (indices into the whole list), in candidate order.
   std::span<const std::uint32_t> touching(std::size_t b) const { return blocks_[b].candidate; }
@@ -103,6 +114,7 @@ class PairHistoryBlocks {
   std::size_t memory_bytes() const;
 
  private:
+  static unsigned block_shift_for(std::size_t candidates) { return candidates >= 16 * 2048 ? 11 : 10; }
   /// Values per record: the spring's 3 (m), then the normal force (N) and the overlap (m).
   static constexpr std::size_t record_values(bool spring, bool normal) { return (spring ? 3 : 0) + (normal ? 2 : 0); }
   std::size_t values_per_record() const { return record_values(keeps_spring_, keeps_normal_); }
@@ -115,6 +127,7 @@ class PairHistoryBlocks {
   void make_room(Block& b, std::size_t count);
 
   std::vector<Block> blocks_;
+  unsigned block_shift_ = 10;  ///< log2 of the candidates per block
   bool keeps_spring_ = true, keeps_normal_ = true;
 };
 

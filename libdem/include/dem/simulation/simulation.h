@@ -1,12 +1,12 @@
 #pragma once
 // Wires particles, interactions, walls, prescribed motions and the neighbour list into one time
-// step. Per step: the candidate pairs and wall candidates, in work items of 1,024, build a batch
-// of touching contacts per item and interaction, each law evaluates its batches (one virtual call
-// per batch) and the item adds the contacts' forces and torques into its share's buffer (or, for
-// a particle no other share reaches, straight into the store); every particle then sums the
-// shares, fused with the integrator's update. Only what the scene has is
-// run: no wall, no torque (frictionless laws), no prescribed-motion or no gravity code runs in a
-// scene without them.
+// step. Per step: the candidate pairs and wall candidates, in work items of 2,048 (1,024 in a
+// short list), build a batch of touching contacts per item and interaction, each law evaluates
+// its batches (one virtual call per batch) and the item adds the contacts' forces and torques
+// into its share's buffer (or, for a particle no other share reaches, straight into the store);
+// every particle then sums the shares, fused with the integrator's update. Only what the scene
+// has is run: no wall, no torque (frictionless laws), no prescribed-motion or no gravity code runs
+// in a scene without them.
 //
 // Threads (OpenMP): the items form max(2, threads) shares of contiguous items (one region of the
 // store each), each with its own force buffer over the particles it reaches. Every contact's
