@@ -1,5 +1,8 @@
 // dem check SCENE.json [--set key.path=value ...] [--json]
 #include <cstdio>
+#include <string>
+
+#include <fmt/format.h>
 
 #include "commands.h"
 #include "scene_arguments.h"
@@ -19,7 +22,19 @@ int check_command(const Arguments& args) {
   }
   nlohmann::json scene_json = scene_args.read();
   const io::Scene scene = io::build_scene(std::move(scene_json), io::StabilityPolicy::report);
-  const std::string out = as_json ? scene.stability.to_json().dump(2) + "\n" : scene_args.scene_path + ": " + scene.stability.text();
+  std::string out;
+  if (as_json) {
+    out = scene.stability.to_json().dump(2) + "\n";
+  } else {
+    // Under the first line (the integrator and dt): the skin the run will take, which the scene
+    // may leave to the default.
+    out = scene_args.scene_path + ": " + scene.stability.text();
+    const Simulation& sim = *scene.simulation;
+    const std::string skin = fmt::format("neighbour skin {:.4g} m ({})\n", sim.neighbour_skin_m(),
+                                         sim.settings().skin_m > 0.0 ? "neighbour.skin"
+                                                                     : "the default: 0.4 x the largest radius the cells hold");
+    out.insert(out.find('\n') + 1, skin);
+  }
   std::fputs(out.c_str(), stdout);
   return scene.stability.refusal.empty() ? 0 : 2;
 }

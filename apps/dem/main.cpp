@@ -18,8 +18,8 @@ constexpr const char* usage = R"(usage:
   dem check SCENE.json [--set key.path=value ...] [--json]
       Prints the stability check dem run makes before a run (docs/stability.md): per
       interaction the Hertz, Rayleigh and sqrt(m/k) times, the measured stability limit and
-      dt/limit, and the verdict; exits 2 when dem run would refuse the scene. --json prints
-      the "stability" section of summary.json instead.
+      dt/limit, and the verdict, with the neighbour skin the run takes; exits 2 when dem run
+      would refuse the scene. --json prints the "stability" section of summary.json instead.
   dem study SCENE.json --out DIR --dt DT[,DT...] [--integrators NAME[,NAME...]]
             [--reference-dt DT] [--reference-integrator NAME] [--window START,END]
             [--sample-every K] [--ensemble N] [--perturbation M] [--tolerance T]

@@ -46,6 +46,14 @@ TEST_CASE("dem check prints the limits and the verdict, and dem run refuses what
   CHECK_THAT(ok, Contains("Rayleigh time"));
   CHECK_THAT(ok, Contains("measured stability limit"));
   CHECK_THAT(ok, Contains("dem run accepts this scene"));
+  // Under the first line, the neighbour skin: the scene's, or the default it leaves to the run.
+  CHECK_THAT(ok, Contains("dt = 2e-06 s\nneighbour skin 0.0006 m (neighbour.skin)\nspeed bounds"));
+  const std::string default_skin = write_scene(
+      dir, test::ball_pair({"particles.0.radius=0.0025", "particles.1.radius=0.0025", "particles.0.position=[-0.003, 0, 0.005]",
+                            "particles.1.position=[0.003, 0, 0.005]"}));
+  const auto [pair, pair_status] = test::run_command(app + " check " + default_skin);
+  CHECK(WEXITSTATUS(pair_status) == 0);
+  CHECK_THAT(pair, Contains("neighbour skin 0.001 m (the default: 0.4 x the largest radius the cells hold)"));
 
   const std::string stiff = " --set materials.alumina.youngs_modulus=3.8e11 --set materials.pot.youngs_modulus=3.8e11";
   const auto [refused, refused_status] = test::run_command(app + " check " DEM_SOURCE_DIR "/examples/stirred_mill.json" + stiff);

@@ -165,17 +165,19 @@ void Simulation::set_thread_count(int threads) {
   settings_.threads = threads;
 }
 
+double Simulation::neighbour_skin_m() const {
+  if (neighbours_) return neighbours_->skin_m();
+  if (settings_.skin_m > 0.0) return settings_.skin_m;
+  // 0.4 x the largest radius of the balls the cells hold: a few much larger balls, searched on
+  // their own, would otherwise widen every ball's reach (cell_radius_bound.h).
+  const double r_held = particles_.empty() ? 0.0 : cell_radius_bound_m(particles_.radius_m, ball_bounds(particles_), 0.0);
+  return r_held > 0.0 ? 0.4 * r_held : 1e-3;
+}
+
 void Simulation::start() {
   particles_.shrink_to_fit();  // filled ball by ball, its arrays held up to twice the room they use
-  double skin = settings_.skin_m;
-  if (skin <= 0.0) {
-    // 0.4 x the largest radius of the balls the cells hold: a few much larger balls, searched on
-    // their own, would otherwise widen every ball's reach (cell_radius_bound.h).
-    const double r_held =
-        particles_.empty() ? 0.0 : cell_radius_bound_m(particles_.radius_m, ball_bounds(particles_), 0.0);
-    skin = r_held > 0.0 ? 0.4 * r_held : 1e-3;
-  }
-  neighbours_ = std::make_unique<NeighbourList>(skin);
+  neighbours_.reset();  // the skin from the balls as they are now
+  neighbours_ = std::make_unique<NeighbourList>(neighbour_skin_m());
   pair_item_reach_rebuild_ = wall_items_rebuild_ = ~std::size_t{0};  // a new list counts its rebuilds from zero
   rebuilds_since_sort_ = 0;
   apply_motions();

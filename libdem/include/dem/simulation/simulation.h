@@ -146,6 +146,9 @@ class Simulation {
   /// whatever the number of threads); kept with or without contact records.
   const ContactTotals& contact_totals() const;
   const NeighbourList& neighbours() const { return *neighbours_; }
+  /// The neighbour skin the run takes: SimulationSettings::skin_m, or for 0 the default, picked
+  /// from the balls added so far (the list's own once the run has started).
+  double neighbour_skin_m() const;
 
   /// Calls f(const ContactRef&, const ContactKinematics&, const ContactResult&) for every
   /// touching contact of the last force evaluation. Throws SimulationError when that evaluation
