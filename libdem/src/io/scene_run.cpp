@@ -232,7 +232,7 @@ json run_scene(Scene& scene, const RunOptions& options) {
                 {"integrated_particles", p.integrated_count()},
                 {"particle_steps_per_s", wall_s > 0 ? p.size() * double(sim.step_count()) / wall_s : 0.0},
                 {"neighbour_rebuilds", sim.neighbours().rebuild_count()},
-                {"neighbour_skin_m", sim.neighbours().skin_m()},  // the scene's, or the default picked
+                {"neighbour_skin_m", sim.neighbour_skin_m()},  // the scene's, or the default picked
                 {"threads", sim.threads_used()},
                 {"memory_bytes_per_ball",
                  {{"simulation", double(sim.memory_bytes()) / double(p.size())},
