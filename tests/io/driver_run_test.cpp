@@ -120,6 +120,12 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
   CHECK(summary["run"]["loop_wall_time_s"].get<double>() < summary["run"]["wall_time_s"].get<double>());
   CHECK(summary["run"]["force_pass_on_threads_s"].get<double>() <= summary["run"]["loop_wall_time_s"].get<double>());
   CHECK(summary["run"]["barrier_wait_s"].size() == scene.simulation->thread_waits().barrier_wait_s.size());
+  // Each pass on several threads ran with the pool or without it; those on one thread are not counted.
+  const std::uint64_t pooled = summary["run"]["force_passes_with_pool"], unpooled = summary["run"]["force_passes_without_pool"];
+  CHECK(pooled == scene.simulation->thread_waits().passes_with_pool);
+  CHECK(unpooled == scene.simulation->thread_waits().passes_without_pool);
+  CHECK(pooled + unpooled <= 2000);
+  CHECK((pooled + unpooled > 0) == (summary["run"]["force_pass_on_threads_s"].get<double>() > 0.0));
   // The reference case's loads fit their grids from the first pass on (exact force sums), at a
   // unit far below any force of the run (the weight of a ball is 5.5e-4 N).
   CHECK(summary["run"]["steps_with_inexact_force_sums"] == 0);

@@ -77,6 +77,8 @@ TEST_CASE("Unknown keys, wrong types and bad values are named by their JSON path
   CHECK_THAT(error_after("threads.count=2000"), Contains("threads.count = 2000: must be"));
   CHECK_THAT(error_after("threads.count=1.5"), Contains("threads.count = 1.5: expected an integer"));
   CHECK_THAT(error_after("threads.balance_by_time=1"), Contains("threads.balance_by_time = 1: expected"));
+  CHECK_THAT(error_after("threads.contested_pool_by_time=\"yes\""),
+             Contains("threads.contested_pool_by_time = \"yes\": expected"));
   CHECK_THAT(error_after("threads.split=\"fast\""), Contains("threads.split: unknown key"));
 }
 
@@ -90,9 +92,13 @@ TEST_CASE("The thread settings reach the simulation, each optional", "[io][scene
   CHECK(three.simulation->thread_count() == 3);
   CHECK_FALSE(three.simulation->settings().balance_threads_by_time);
   CHECK(three.resolved["threads"]["balance_by_time"] == false);  // the default used, written back
+  CHECK(three.simulation->settings().contested_pool_by_time);
+  CHECK(three.resolved["threads"]["contested_pool_by_time"] == true);
   io::apply_override(scene, "threads.balance_by_time=true");
+  io::apply_override(scene, "threads.contested_pool_by_time=false");
   const io::Scene timed = io::build_scene(scene);
   CHECK(timed.simulation->settings().balance_threads_by_time);
+  CHECK_FALSE(timed.simulation->settings().contested_pool_by_time);
   CHECK(timed.simulation->thread_count() == 3);
 }
 

@@ -261,11 +261,38 @@ TEST_CASE("Threads: any contested fraction gives bitwise the same run as one thr
     INFO("contested fraction " << fraction);
     auto sim = mill_like_scene(2, Integrator::velocity_verlet);
     sim->set_contested_items_fraction(fraction);
+    sim->set_contested_pool_by_time(false);  // that pool on every pass
     REQUIRE(sim->settings().contested_items_fraction == fraction);
     const Outcome two = run_steps(*sim, 300, true);
     REQUIRE(two.threads_used == 2);
     check_same_run(one, two);
   }
+}
+
+TEST_CASE("Threads: the pool is tried with and without on two threads, and the run is bitwise that of one", "[simulation][threads]") {
+  // contested_pool_by_time (the default): trials of 100 passes with the pool and 100 without, then
+  // 2,000 with the faster. Which one the trial picks depends on the machine, not the run.
+  const int steps = 250;
+  const Outcome one = run(1, Integrator::velocity_verlet, steps);
+  auto chosen = mill_like_scene(2, Integrator::velocity_verlet);
+  REQUIRE(chosen->settings().contested_pool_by_time);
+  const Outcome two = run_steps(*chosen, steps, true);
+  REQUIRE(two.threads_used == 2);
+  check_same_run(one, two);
+  const Simulation::ThreadWaits& w = chosen->thread_waits();
+  CHECK(w.passes_with_pool + w.passes_without_pool == steps + 1);  // velocity Verlet's first pass at the start
+  CHECK(w.passes_with_pool >= 100);
+  CHECK(w.passes_without_pool >= 100);
+  // Off: the pool on every pass.
+  auto fixed = mill_like_scene(2, Integrator::velocity_verlet);
+  fixed->set_contested_pool_by_time(false);
+  for (int s = 0; s < 20; ++s) fixed->step();
+  CHECK(fixed->thread_waits().passes_with_pool == 21);
+  CHECK(fixed->thread_waits().passes_without_pool == 0);
+  // One thread runs no parallel pass: none counted.
+  auto single = mill_like_scene(1, Integrator::velocity_verlet);
+  for (int s = 0; s < 5; ++s) single->step();
+  CHECK(single->thread_waits().passes_with_pool + single->thread_waits().passes_without_pool == 0);
 }
 
 TEST_CASE("Threads: a contested fraction outside [0, 0.5] is refused, named with its value", "[simulation][threads]") {

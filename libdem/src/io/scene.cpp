@@ -408,6 +408,7 @@ Scene build(json input, std::optional<double> time_step_s) {
     if (count < 0 || count > 1024) t.fail("count", "must be an integer from 0 (OMP_NUM_THREADS, else all cores) to 1024");
     settings.threads = static_cast<int>(count);
     settings.balance_threads_by_time = t.boolean("balance_by_time", settings.balance_threads_by_time);
+    settings.contested_pool_by_time = t.boolean("contested_pool_by_time", settings.contested_pool_by_time);
     t.finish();
   }
   b.scene.simulation = std::make_unique<Simulation>(settings);

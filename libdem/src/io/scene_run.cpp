@@ -241,6 +241,8 @@ json run_scene(Scene& scene, const RunOptions& options) {
                                     double(p.size())}}},
                 {"force_pass_on_threads_s", sim.thread_waits().force_pass_s},
                 {"barrier_wait_s", sim.thread_waits().barrier_wait_s},
+                {"force_passes_with_pool", sim.thread_waits().passes_with_pool},
+                {"force_passes_without_pool", sim.thread_waits().passes_without_pool},
                 {"force_sum_unit_N", sim.force_sum_grid().unit()},
                 {"steps_with_inexact_force_sums", sim.steps_with_inexact_sums()},
                 {"completed", error.empty()}};

@@ -431,7 +431,7 @@ void Simulation::plan_work() {
   contested_.assign(shares + 1, {0, 0});
   if (contested_claims_.size() < contested_.size())
     contested_claims_ = std::vector<std::atomic<std::uint64_t>>(contested_.size());
-  auto pooled = [f = settings_.contested_items_fraction](std::size_t items) {
+  auto pooled = [f = pass_pool_fraction_](std::size_t items) {
     return std::min(items / 2, static_cast<std::size_t>(std::ceil(f * double(items))));
   };
   for (int b = 1; b < shares; ++b) {
@@ -631,6 +631,9 @@ void Simulation::compute_forces(ThenMove then) {
   const int threads = threads_for_step(), shares = force_shares();
   threads_used_ = threads;
   const std::size_t interactions = interactions_.size();
+  const bool choose_pool = settings_.contested_pool_by_time && threads > 1 && settings_.contested_items_fraction > 0.0;
+  const bool pooled = !choose_pool || pool_choice_.option() == 0;
+  pass_pool_fraction_ = pooled ? settings_.contested_items_fraction : 0.0;
   plan_work();
   records_kept_ = settings_.keep_contact_records;
   auto prepare = [&](Group& g, std::size_t interaction) {
@@ -772,7 +775,10 @@ void Simulation::compute_forces(ThenMove then) {
     const auto pass_start = std::chrono::steady_clock::now();
 #pragma omp parallel num_threads(threads)
     pass(thread_index(), team_size());
-    account_waits(std::chrono::duration<double>(finish_start.value_or(std::chrono::steady_clock::now()) - pass_start).count());
+    const auto pass_end = std::chrono::steady_clock::now();
+    account_waits(std::chrono::duration<double>(finish_start.value_or(pass_end) - pass_start).count());
+    ++(pass_pool_fraction_ > 0.0 ? thread_waits_.passes_with_pool : thread_waits_.passes_without_pool);
+    if (choose_pool) pool_choice_.record(std::chrono::duration<double>(pass_end - pass_start).count());
   }
   if (timed) update_share_speeds();
   if (finishing_observers_.empty() || failed) list_items_by_thread(threads);

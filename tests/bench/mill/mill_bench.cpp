@@ -189,7 +189,10 @@ int run(const Options& o) {
   sim.set_keep_contact_records(o.contact_records);  // run_scene turns them on for its ledger
   sim.set_balance_threads_by_time(o.balance_by_time);
   const double default_contested = sim.settings().contested_items_fraction;
-  if (o.contested >= 0.0) sim.set_contested_items_fraction(o.contested);
+  if (o.contested >= 0.0) {  // a fixed pool, on every pass
+    sim.set_contested_items_fraction(o.contested);
+    sim.set_contested_pool_by_time(false);
+  }
   if (!o.state_in.empty()) load_state(sim.particles(), o.state_in);
   const double dt = sim.settings().time_step_s;
   const long long steps = o.steps >= 0 ? o.steps : std::llround(scene.duration_s / dt);
@@ -271,7 +274,8 @@ int run(const Options& o) {
       "\"ns_per_particle_step\": {:.5g}, \"particle_steps_per_s\": {:.5g}, \"neighbour_rebuilds\": {}, "
       "\"pair_candidates\": {}, \"pair_contacts\": {}, \"wall_contacts\": {}, \"library_bytes_per_ball\": {:.1f}, "
       "\"store_bytes_per_ball\": {:.1f}, \"neighbour_list_bytes_per_ball\": {:.1f}, \"peak_rss_bytes_per_ball\": {:.1f}, "
-      "\"force_pass_on_threads_s\": {:.6g}, \"barrier_wait_s\": [{:.4g}], \"steps_with_inexact_force_sums\": {}",
+      "\"force_pass_on_threads_s\": {:.6g}, \"barrier_wait_s\": [{:.4g}], \"contested_pool_by_time\": {}, "
+      "\"passes_with_pool\": {}, \"passes_without_pool\": {}, \"steps_with_inexact_force_sums\": {}",
       n, sim.step_count(), sim.thread_count(), o.driver_dir.empty() ? "false" : "true",
       sim.settings().keep_contact_records ? "true" : "false", sim.settings().balance_threads_by_time ? "true" : "false",
       sim.settings().contested_items_fraction, wall_s,
@@ -280,7 +284,8 @@ int run(const Options& o) {
       double(sim.memory_bytes()) / double(n), double(sim.particles().memory_bytes()) / double(n),
       double(sim.neighbours().memory_bytes()) / double(n), 1024.0 * double(peak_kB) / double(n),
       sim.thread_waits().force_pass_s, fmt::join(sim.thread_waits().barrier_wait_s, ", "),
-      sim.steps_with_inexact_sums());
+      sim.settings().contested_pool_by_time ? "true" : "false", sim.thread_waits().passes_with_pool,
+      sim.thread_waits().passes_without_pool, sim.steps_with_inexact_sums());
   if (!o.driver_dir.empty())
     json += fmt::format(", \"driver_observer_bytes_per_ball\": {:.1f}, \"driver_call_wall_s\": {:.6g}",
                         driver_observer_bytes_per_ball, call_s);

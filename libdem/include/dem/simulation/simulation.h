@@ -38,6 +38,7 @@
 #include "dem/neighbour/neighbour_list.h"
 #include "dem/particles/particle_store.h"
 #include "dem/particles/prescribed_motion.h"
+#include "dem/simulation/faster_of_two.h"
 
 namespace dem {
 
@@ -67,6 +68,13 @@ struct SimulationSettings {
   /// threads comes first, so that the cut moves within the step to where the threads' actual
   /// speeds put it (0: none; at most 0.5). The run is the same, bitwise, whatever the fraction.
   double contested_items_fraction = 0.05;
+  /// On several threads, run the force pass with that pool and without it in turn, in short
+  /// trials, and use whichever is faster until the next trial (FasterOfTwo: trials of 100 passes
+  /// each way, then 2,000 passes). The pool pays while the cores' speeds change from step to step
+  /// and costs while lines pass slowly between them (its items widen both threads' windows);
+  /// neither wins in every phase of a machine. The run is the same, bitwise, either way. False:
+  /// always the pool.
+  bool contested_pool_by_time = true;
   /// Reorder the store into cell order at every this many neighbour rebuilds (0: never) ...
   int spatial_sort_every_rebuilds = 10;
   /// ... when it holds at least this many particles (smaller stores fit in cache anyway).
@@ -132,6 +140,8 @@ class Simulation {
   void set_keep_contact_records(bool keep) { settings_.keep_contact_records = keep; }
   /// Takes effect at the next force evaluation (see SimulationSettings::contested_items_fraction).
   void set_contested_items_fraction(double fraction);
+  /// Takes effect at the next force evaluation (see SimulationSettings::contested_pool_by_time).
+  void set_contested_pool_by_time(bool choose) { settings_.contested_pool_by_time = choose; }
 
   /// Advances one step of settings().time_step_s. Throws InputError or SimulationError on a fault
   /// (no interaction for a touching pair, a wall that fails); the particles are then left part-way
@@ -244,6 +254,9 @@ class Simulation {
     /// force_pass_s says the cores run at different speeds, or the split's estimate is off;
     /// SimulationSettings::balance_threads_by_time follows the threads' measured speed instead.
     std::vector<double> barrier_wait_s;
+    /// Of those passes, how many ran with the pool of contested items and how many without it
+    /// (SimulationSettings::contested_pool_by_time).
+    std::uint64_t passes_with_pool = 0, passes_without_pool = 0;
   };
   const ThreadWaits& thread_waits() const { return thread_waits_; }
 
@@ -481,6 +494,8 @@ class Simulation {
   };
   /// By cut b (1 .. shares - 1, between shares b - 1 and b): the items either thread may take.
   std::vector<ItemRange> contested_;
+  double pass_pool_fraction_ = 0.0;  ///< the contested fraction of this pass (contested_pool_by_time)
+  FasterOfTwo pool_choice_{100, 2000};  ///< option 0: the pool, 1: none
   std::vector<std::atomic<std::uint64_t>> contested_claims_;  ///< by cut: taken from below | from above << 32
   std::vector<std::atomic<std::uint64_t>> late_claims_;  ///< by late zone: chunks taken from below | from above << 32
   std::size_t work_estimate_ = 0;  ///< the last plan's estimated cost of all pair items (walls included)
