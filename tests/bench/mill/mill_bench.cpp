@@ -23,7 +23,9 @@
 // --balance-by-time  split the force pass by the threads' measured speed
 //                 (SimulationSettings::balance_threads_by_time; the same run, bitwise)
 // --contested F   the fraction of each share's pair items next to a cut that either thread may
-//                 take (SimulationSettings::contested_items_fraction; the same run, bitwise)
+//                 take (SimulationSettings::contested_items_fraction; the same run, bitwise), on
+//                 every pass: without it the pass times itself with and without the default pool
+//                 and uses the faster (SimulationSettings::contested_pool_by_time)
 // --speedup-blocks B  the speed-up of --threads T over one thread within this one run: blocks of
 //                 B steps on 1 and on T threads in turn (pairs, the order swapped from pair to
 //                 pair), after one untimed step (the first neighbour build), --steps in all. The
@@ -37,7 +39,8 @@
 //                 time over the default's, with the machine's handoff time beside it. With
 //                 --driver too, the blocks are those of the driver's loop, its outputs included;
 //                 a block ends at the next step's force pass, so P pairs take 2 + 2 P B steps.
-// Prints one JSON object: wall times, ns per particle-step, contacts, rebuilds, memory per ball.
+// Prints one JSON object: wall times, ns per particle-step, contacts, rebuilds, memory per ball,
+// and the force passes on several threads with and without the contested pool.
 #include <algorithm>
 #include <array>
 #include <chrono>
