@@ -632,8 +632,7 @@ void Simulation::compute_forces(ThenMove then) {
   threads_used_ = threads;
   const std::size_t interactions = interactions_.size();
   const bool choose_pool = settings_.contested_pool_by_time && threads > 1 && settings_.contested_items_fraction > 0.0;
-  const bool pooled = !choose_pool || pool_choice_.option() == 0;
-  pass_pool_fraction_ = pooled ? settings_.contested_items_fraction : 0.0;
+  pass_pool_fraction_ = choose_pool && pool_choice_.option() == 1 ? 0.0 : settings_.contested_items_fraction;
   plan_work();
   records_kept_ = settings_.keep_contact_records;
   auto prepare = [&](Group& g, std::size_t interaction) {
