@@ -6,7 +6,8 @@ size).
 
     mill_scaling.py BUILD_DIR [--sizes 2000,17060,...] [--threads 1,2] [--states DIR]
                     [--settle-ms T] [--settle-stages K] [--warmup W] [--steps S] [--reps R]
-                    [--against OTHER_BUILD_DIR] [--work DIR] [--json OUT.json] [--png OUT.png]
+                    [--against OTHER_BUILD_DIR | --liggghts] [--work DIR] [--json OUT.json]
+                    [--png OUT.png]
 
 The media start on a simple cubic lattice of pitch 3.01 mm (a 10 um gap).
 
@@ -36,6 +37,18 @@ With --against OTHER_BUILD_DIR each run is paired with the same run of the other
 after or right before it (the order swaps from one repetition to the next), and each row adds the
 median of the pairs' ratios of the cost, this build / the other, side by side in one run.
 
+With --liggghts (needs --states) each run is paired the same way with LIGGGHTS 3.8 on the same
+case: the shared deck ../shared/bench/liggghts/in.mill.liggghts with its pot's radius and lid
+height scaled (the only lines changed, and a warm-up run of W steps before its timed run), on T
+MPI ranks for T threads, from the same state (a data file of every ball, the blades turned as in
+libdem's scene, written by dem_mill_bench --steps 0 --write-all-state). libdem then runs the law
+of that deck (tests/bench/mill_liggghts_law.json's interactions and integrator) instead of the
+study's. Timed: LIGGGHTS' "Loop time" of its second run; its pair contacts are counted at the last
+step (compute contact/atom). Each row adds LIGGGHTS' cost and the median of the pairs' ratios of
+LIGGGHTS' time to libdem's; the end prints, for each code and thread count, the dearest size's
+cost over the cheapest's, per particle-step and per pair contact (the issue's "flat within 20%").
+Needs liggghts and, for 2 threads, mpirun (apt-get install liggghts openmpi-bin).
+
 Prints ns per particle-step (per core: wall time x threads / (N steps)), the library's heap bytes
 per ball and the peak resident set per ball. Needs python3; --png also matplotlib.
 """
@@ -44,18 +57,26 @@ import json
 import math
 import os
 import pathlib
+import re
+import shutil
 import statistics
 import subprocess
 import sys
 import time
 
+from liggghts_compare import DECK_DIR, finish, machine, start
+
 REPO = pathlib.Path(__file__).resolve().parents[2]
 REFERENCE_MEDIA = 16736
 BALL_D = 3.0e-3
+BALL_DENSITY = 3600.0  # kg/m^3, the media's and the blades' (examples/stirred_mill.json)
+STUDY_LAW = REPO / "examples" / "stirred_mill.json"
+LIGGGHTS_LAW = REPO / "tests" / "bench" / "mill_liggghts_law.json"
+LIGGGHTS_DECK = DECK_DIR / "in.mill.liggghts"
 
 
-def scaled_scene(n_media, pitch=3.01e-3):
-    scene = json.loads((REPO / "examples" / "stirred_mill.json").read_text())
+def scaled_scene(n_media, pitch=3.01e-3, base=STUDY_LAW):
+    scene = json.loads(base.read_text())
     s = (n_media / REFERENCE_MEDIA) ** (1.0 / 3.0)
     pot_r, pot_h = 0.051 * s, 0.135 * s
     along = max(3, 2 * round(27 * s / 2.0 + 0.5) - 1)  # odd: a ball on the axis
@@ -80,11 +101,11 @@ def scaled_scene(n_media, pitch=3.01e-3):
     return scene, 4 * 3 * along
 
 
-def scene_for_total(total):
+def scene_for_total(total, base=STUDY_LAW):
     """The scaled scene with `total` balls in all (the blades take 12 x balls_along of them)."""
     media = total
     for _ in range(5):
-        scene, blade_balls = scaled_scene(media)
+        scene, blade_balls = scaled_scene(media, base=base)
         media = total - blade_balls
     media = scene["generators"][0]["count"]  # the count the scene was built with
     return scene, media, (media / REFERENCE_MEDIA) ** (1.0 / 3.0)
@@ -151,6 +172,87 @@ def settle(tool, total, states, work, args):
     os.replace(previous, state)
 
 
+def pot_of(scene):
+    """The pot's radius and lid height (m) of a scaled scene."""
+    radius = [w["radius"] for w in scene["walls"] if w["type"] == "cylinder"]
+    lid = [w["point"][2] for w in scene["walls"] if w["name"] == "lid"]
+    if len(radius) != 1 or len(lid) != 1:
+        sys.exit("the scaled scene has not one cylinder wall and one wall named 'lid'")
+    return radius[0], lid[0]
+
+
+def write_liggghts_inputs(tool, total, scene, scene_path, state, work, warmup):
+    """The LIGGGHTS deck and data file of one size: the shared deck with the pot scaled and a
+    warm-up run before the timed one; every ball of libdem's scene as loaded from the state (LIGGGHTS
+    id = libdem id + 1; type 1 media, the ids in the state file; type 2 blade balls)."""
+    gen = scene["generators"][0]
+    material = scene["materials"][gen["material"]]
+    if gen["radius"] != BALL_D / 2 or material["density"] != BALL_DENSITY:
+        sys.exit(f"{scene_path}: the data file assumes balls of {BALL_D} m and {BALL_DENSITY} kg/m^3")
+    pot_r, pot_h = pot_of(scene)
+    deck = LIGGGHTS_DECK.read_text()
+    for old, new in (("zcylinder 0.051 ", f"zcylinder {pot_r!r} "), ("zplane 0.135 ", f"zplane {pot_h!r} "),
+                     ("run ${nsteps}", f"run {warmup}\nrun ${{nsteps}}")):
+        if deck.count(old) != 1:
+            sys.exit(f"{LIGGGHTS_DECK}: expected '{old}' once (the pot's size, the run); the deck has changed")
+        deck = deck.replace(old, new)
+    (work / f"in.mill_{total}.liggghts").write_text(deck)
+    everything = work / f"mill_{total}.all.csv"
+    run_tool([str(tool), str(scene_path), "--steps", "0", "--state", str(state), "--write-all-state", str(everything)])
+    media = {line.split(",", 1)[0] for line in state.read_text().splitlines()[1:]}
+    rows = [line.split(",") for line in everything.read_text().splitlines()[1:]]
+    half = pot_r + BALL_D
+    data = [f"scaled stirred mill, {total} balls (tests/bench/mill_scaling.py)", "", f"{len(rows)} atoms",
+            "3 atom types", "", f"{-half!r} {half!r} xlo xhi", f"{-half!r} {half!r} ylo yhi",
+            f"{-BALL_D!r} {2 * pot_h!r} zlo zhi", "", "Atoms", ""]
+    data += [f"{int(r[0]) + 1} {1 if r[0] in media else 2} {BALL_D!r} {BALL_DENSITY!r} {' '.join(r[1:4])}" for r in rows]
+    data += ["", "Velocities", ""] + [f"{int(r[0]) + 1} {' '.join(r[4:10])}" for r in rows]
+    (work / f"mill_{total}.data").write_text("\n".join(data) + "\n")
+    everything.unlink()
+
+
+def time_liggghts(work, total, threads, rpm, warmup, steps):
+    """dem_mill_bench's fields that the rows read, from LIGGGHTS' second run on `threads` ranks."""
+    cmd = ["liggghts", "-in", f"in.mill_{total}.liggghts", "-var", "rpm", repr(rpm), "-var", "nsteps", str(steps),
+           "-var", "stats", "1", "-var", "every", str(warmup + steps), "-var", "datafile", f"mill_{total}.data",
+           "-log", "none"]
+    if threads > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "-np", str(threads)] + cmd
+    out = finish(start(cmd, work, dict(os.environ, OMP_NUM_THREADS="1")))
+    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", out)
+    # thermo: step time atoms cpu T P pair_contacts ke
+    last = [f for f in (line.split() for line in out.splitlines()) if len(f) == 8 and f[0] == str(warmup + steps)]
+    if len(loops) != 2 or int(loops[1][1]) != steps or not last:
+        sys.exit(f"LIGGGHTS printed no second loop of {steps} steps or no last thermo row, {total} balls:\n" + out[-2000:])
+    atoms = int(loops[1][2])
+    if atoms != int(last[-1][2]):
+        sys.exit(f"LIGGGHTS lost balls: {last[-1][2]} of {atoms}, {total} balls")
+    return {"particles": atoms, "second_ns_per_particle_step": 1e9 * float(loops[1][0]) / (atoms * steps),
+            "pair_contacts": float(last[-1][6])}
+
+
+def print_beside_liggghts(results, warmup, steps, reps):
+    """The table of --liggghts, and each code's spread over the sizes."""
+    print(f"\n{steps} steps per run after {warmup}, {reps} repetitions, medians; wall time per particle-step per "
+          f"core; {machine()}")
+    print("| balls | threads | pair contacts per ball (LIGGGHTS; libdem) | LIGGGHTS, ns | libdem, ns | "
+          "libdem speed vs LIGGGHTS (pairs' median) |")
+    print("|---|---|---|---|---|---|")
+    for r in results:
+        print(f"| {r['particles']:,} | {r['threads']} | {r['liggghts_pair_contacts_per_ball']:.3f}; "
+              f"{r['pair_contacts_per_ball']:.3f} | {r['liggghts_ns_per_particle_step_per_core']:.1f} | "
+              f"{r['ns_per_particle_step_per_core']:.1f} | {r['libdem_speed_vs_liggghts']:.2f}x |")
+    for threads in sorted({r["threads"] for r in results}):
+        rows = [r for r in results if r["threads"] == threads]
+        for code, ns_key, contacts_key in (("LIGGGHTS", "liggghts_ns_per_particle_step_per_core",
+                                            "liggghts_pair_contacts_per_ball"),
+                                           ("libdem", "ns_per_particle_step_per_core", "pair_contacts_per_ball")):
+            cost = [r[ns_key] for r in rows]
+            per_contact = [r[ns_key] / r[contacts_key] for r in rows]
+            print(f"{threads} thread(s), {code}: dearest / cheapest per particle-step {max(cost) / min(cost):.2f}, "
+                  f"per pair contact {max(per_contact) / min(per_contact):.2f}")
+
+
 def plot(results, png, fair):
     """The PNG: cost per particle-step per core and pair contacts per ball against the balls."""
     import matplotlib
@@ -194,6 +296,8 @@ def main():
     ap.add_argument("--steps", type=int, help="timed steps (default 500 from a state, 1000 without)")
     ap.add_argument("--reps", type=int, help="repetitions (default 3 from a state, 1 without)")
     ap.add_argument("--against", type=pathlib.Path, help="another build dir, timed beside this one run by run")
+    ap.add_argument("--liggghts", action="store_true",
+                    help="LIGGGHTS 3.8 timed beside libdem run by run, both with the deck's law (needs --states)")
     ap.add_argument("--work", type=pathlib.Path, default=pathlib.Path("/tmp/dem_mill_scaling"))
     ap.add_argument("--json", type=pathlib.Path)
     ap.add_argument("--png", type=pathlib.Path)
@@ -205,6 +309,12 @@ def main():
             sys.exit(f"--png {args.png}: {sys.executable} has no matplotlib; run with a python3 that has it "
                      "(e.g. /usr/bin/python3 with Debian's python3-matplotlib), or leave out --png")
     fair = args.states is not None
+    if args.liggghts and (not fair or args.against):
+        sys.exit("--liggghts needs --states DIR (both codes start from the same settled state) and no --against")
+    if args.liggghts:
+        for needed in ("liggghts",) + (("mpirun",) if any(int(x) > 1 for x in args.threads.split(",")) else ()):
+            if not shutil.which(needed):
+                sys.exit(f"{needed} not found: apt-get install -y liggghts openmpi-bin")
     warmup = args.warmup if args.warmup is not None else (300 if fair else 1500)
     steps = args.steps if args.steps is not None else (500 if fair else 1000)
     reps = args.reps if args.reps is not None else (3 if fair else 1)
@@ -227,8 +337,15 @@ def main():
             info[total] = json.loads((args.states / f"mill_{total}.settle.json").read_text())
             scene = turned(scene, info[total]["settle_time_s"])
             state = args.states / f"mill_{total}.state.csv"
+        if args.liggghts:  # the same size, blades and speed, with the deck's law
+            law_scene, law_media, _ = scene_for_total(total, LIGGGHTS_LAW)
+            if law_media != media:
+                sys.exit(f"{LIGGGHTS_LAW}: scaled to {total} balls it holds {law_media} media, not {media}")
+            scene = turned(law_scene, info[total]["settle_time_s"])
         path = args.work / f"mill_{total}.json"
         path.write_text(json.dumps(scene, indent=1))
+        if args.liggghts and not args.settle_only:
+            write_liggghts_inputs(tool, total, scene, path, state, args.work, warmup)
         for threads in thread_counts:
             cases.append((total, threads, path, state, scene["stirrer"]["rpm"]))
     if args.settle_only:
@@ -238,15 +355,19 @@ def main():
     other_samples = {(c[0], c[1]): [] for c in cases}
     for rep in range(reps):
         order = cases[rep % len(cases):] + cases[:rep % len(cases)]
-        for total, threads, path, state, _ in order:
+        for total, threads, path, state, rpm in order:
             args_of_run = [str(path), "--threads", str(threads), "--steps", str(warmup + steps), "--split-at", str(warmup)]
             if state:
                 args_of_run += ["--state", str(state)]
-            pair = [(tool, samples)] + ([(other_tool, other_samples)] if other_tool else [])
-            for run_tool_path, into in (pair if rep % 2 == 0 else pair[::-1]):
-                r = run_tool([str(run_tool_path)] + args_of_run)
+            pair = [(lambda: run_tool([str(tool)] + args_of_run), samples)]
+            if other_tool:
+                pair.append((lambda: run_tool([str(other_tool)] + args_of_run), other_samples))
+            if args.liggghts:
+                pair.append((lambda: time_liggghts(args.work, total, threads, rpm, warmup, steps), other_samples))
+            for timed_run, into in (pair if rep % 2 == 0 else pair[::-1]):
+                r = timed_run()
                 into[(total, threads)].append(r)
-                which = " (other build)" if into is other_samples else ""
+                which = "" if into is samples else (" (LIGGGHTS)" if args.liggghts else " (other build)")
                 print(f"rep {rep + 1} {total} balls {threads} thread(s){which}: "
                       f"{r['second_ns_per_particle_step'] * threads:.1f} ns per particle-step per core, "
                       f"{r['pair_contacts'] / r['particles']:.3f} pair contacts per ball", flush=True)
@@ -269,12 +390,21 @@ def main():
             row["against_ns_per_particle_step_per_core"] = statistics.median(other)
             row["samples_ratio_to_against"] = [a / b for a, b in zip(ns, other)]
             row["ratio_to_against"] = statistics.median(row["samples_ratio_to_against"])
+        if args.liggghts:
+            runs_g = other_samples[(total, threads)]
+            other = [x["second_ns_per_particle_step"] * threads for x in runs_g]
+            row["liggghts_ns_per_particle_step_per_core"] = statistics.median(other)
+            row["liggghts_pair_contacts_per_ball"] = statistics.median(x["pair_contacts"] / x["particles"] for x in runs_g)
+            row["liggghts_samples_ns_per_particle_step_per_core"] = other
+            row["libdem_speed_vs_liggghts"] = statistics.median(b / a for a, b in zip(ns, other))
         if fair:
             row["state"] = str(state)
             row["settle_time_s"] = info[total]["settle_time_s"]
             row["settle_pair_contacts_per_ball"] = [st["pair_contacts_per_ball"] for st in info[total]["stages"]]
         results.append(row)
         print(json.dumps(row), flush=True)
+    if args.liggghts:
+        print_beside_liggghts(results, warmup, steps, reps)
     if args.json:
         args.json.write_text(json.dumps(results, indent=2) + "\n")
     if args.png:

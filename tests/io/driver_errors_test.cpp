@@ -13,6 +13,8 @@ using Catch::Matchers::EndsWith;
 TEST_CASE("dem: a fault in the command line prints the usage, a fault in the scene only its message", "[io][app]") {
   if (std::string(DEM_APP).empty()) return;  // the app is not built
   const std::string app = DEM_APP, mill = DEM_SOURCE_DIR "/examples/stirred_mill.json";
+  const dem::test::TempDir dir("driver_errors");
+  const std::string never_made = (dir / "out").string();  // by a run that is refused
   struct Case {
     std::string arguments, message;
     bool usage;
@@ -28,6 +30,10 @@ TEST_CASE("dem: a fault in the command line prints the usage, a fault in the sce
        "its lattice neighbours\n",
        false},
       {"check " + mill + " --set stirrer.rpm=fast", "dem: error: stirrer.rpm", false},
+      {"run " + mill + " --out " + never_made + " --set time.duration=1e-7",
+       "dem: error: time.duration = 1e-07 s: shorter than half a time step (dt = 2e-06 s), so the run would take no "
+       "step\n",
+       false},
   };
   for (const Case& c : cases) {
     INFO("dem " << c.arguments);
@@ -37,4 +43,5 @@ TEST_CASE("dem: a fault in the command line prints the usage, a fault in the sce
     CHECK((printed.find("usage:\n  dem run SCENE.json") != std::string::npos) == c.usage);
     if (!c.usage && c.message.back() == '\n') CHECK_THAT(printed, EndsWith(c.message));
   }
+  CHECK_FALSE(std::filesystem::exists(never_made));
 }

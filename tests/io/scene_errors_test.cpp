@@ -49,6 +49,7 @@ TEST_CASE("The issue's example scene builds as written", "[io][scene]") {
   // Defaults that were used are written into the resolved scene.
   CHECK(scene.resolved["interactions"][0]["law"] == "spring_dashpot");
   CHECK(scene.resolved["interactions"][0]["tangential_dashpot"] == true);
+  CHECK(scene.resolved["interactions"][0]["slider"] == "trial_force");
 }
 
 TEST_CASE("Unknown keys, wrong types and bad values are named by their JSON path", "[io][scene]") {
@@ -69,6 +70,11 @@ TEST_CASE("Unknown keys, wrong types and bad values are named by their JSON path
   CHECK_THAT(error_after("interactions.0.normal=\"linear\""), Contains("interactions[0].kn: is required"));
   CHECK_THAT(error_after("interactions.0.law=\"magic\""), Contains("interactions[0].law = \"magic\""));
   CHECK_THAT(error_after("output.snapshots=true"), Contains("output.snapshots: unknown key"));
+  CHECK_THAT(error_after("interactions.0.slider=\"spring\""), Contains("interactions[0].slider = \"spring\": expected one of"));
+  json frictionless = two_balls();
+  io::apply_override(frictionless, "interactions.0.tangential=\"none\"");
+  io::apply_override(frictionless, "interactions.0.slider=\"spring_force\"");
+  CHECK_THROWS_WITH(io::build_scene(frictionless), Contains("interactions[0].slider = \"spring_force\": needs a tangential spring"));
   CHECK_THAT(error_after("neighbour.sort_every_rebuilds=-1"), Contains("neighbour.sort_every_rebuilds = -1: must be"));
   CHECK_THAT(error_after("neighbour.sort_every_rebuilds=2.5"),
              Contains("neighbour.sort_every_rebuilds = 2.5: expected an integer"));
@@ -80,6 +86,19 @@ TEST_CASE("Unknown keys, wrong types and bad values are named by their JSON path
   CHECK_THAT(error_after("threads.contested_pool_by_time=\"yes\""),
              Contains("threads.contested_pool_by_time = \"yes\": expected"));
   CHECK_THAT(error_after("threads.split=\"fast\""), Contains("threads.split: unknown key"));
+  CHECK_THAT(error_after("threads.min_work_per_thread=-5"), Contains("threads.min_work_per_thread = -5: must be"));
+}
+
+TEST_CASE("A run takes round(duration / dt) steps, and a duration of no step is refused", "[io][scene]") {
+  using Catch::Matchers::Contains;
+  CHECK(io::build_scene(two_balls()).steps() == 1000);  // 1e-4 s at 1e-7 s
+  json scene = two_balls();
+  io::apply_override(scene, "time.duration=0.6e-7");
+  CHECK(io::build_scene(scene).steps() == 1);
+  // Before, `dem run` wrote its first outputs and then crashed reading a neighbour list that no
+  // step had built.
+  CHECK_THAT(error_after("time.duration=0.4e-7"),
+             Contains("time.duration = 4e-08 s: shorter than half a time step (dt = 1e-07 s)"));
 }
 
 TEST_CASE("The thread settings reach the simulation, each optional", "[io][scene]") {
@@ -94,11 +113,14 @@ TEST_CASE("The thread settings reach the simulation, each optional", "[io][scene
   CHECK(three.resolved["threads"]["balance_by_time"] == false);  // the default used, written back
   CHECK(three.simulation->settings().contested_pool_by_time);
   CHECK(three.resolved["threads"]["contested_pool_by_time"] == true);
+  CHECK(three.resolved["threads"]["min_work_per_thread"] == SimulationSettings{}.min_work_per_thread);
   io::apply_override(scene, "threads.balance_by_time=true");
   io::apply_override(scene, "threads.contested_pool_by_time=false");
+  io::apply_override(scene, "threads.min_work_per_thread=0");
   const io::Scene timed = io::build_scene(scene);
   CHECK(timed.simulation->settings().balance_threads_by_time);
   CHECK_FALSE(timed.simulation->settings().contested_pool_by_time);
+  CHECK(timed.simulation->settings().min_work_per_thread == 0);
   CHECK(timed.simulation->thread_count() == 3);
 }
 

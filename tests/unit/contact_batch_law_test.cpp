@@ -7,7 +7,9 @@
 //   k_t = ratio k_n, or 8 G* sqrt(R* delta)                             (Mindlin)
 //   eta = 2 sqrt(m* k) for both directions (the "study" damping rule),  F_n = F_el + eta_n d(delta)/dt
 //   xi turned into the tangent plane keeping its length, xi += v_t dt, F_t = -k_t xi - eta_t v_t;
-//   if |F_t| > mu F_n: F_t scaled to mu F_n and xi = -F_t / k_t.
+//   if |F_t| > mu max(F_n, 0): F_t scaled to that limit and xi = -F_t / k_t;
+//   with the spring-force slider (LIGGGHTS 3.8): if |k_t xi| > mu |F_n|: F_t = -k_t xi scaled to
+//   mu |F_n| and xi = -F_t / k_t, else F_t = -k_t xi - eta_t v_t.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -28,6 +30,7 @@ struct Case {
   NormalModel normal;
   bool incremental;
   TangentialModel tangential;
+  CoulombSlider slider = CoulombSlider::trial_force;
 };
 
 ContactLawSpec spec_for(const Case& c, const Material& m) {
@@ -38,6 +41,7 @@ ContactLawSpec spec_for(const Case& c, const Material& m) {
   s.normal.incremental = c.incremental;
   s.tangential.model = c.tangential;
   s.tangential.stiffness_ratio = 0.2;
+  s.tangential.slider = c.slider;
   s.damping.rule = DampingRule::study;
   s.friction_coefficient = c.tangential == TangentialModel::none ? 0.0 : mu;
   return s;
@@ -71,9 +75,11 @@ ContactResult reference(const Case& c, const Material& m, const ContactKinematic
   if (xi.norm() > 0.0) xi *= length / xi.norm();
   const Vec3& v_t = k.tangential_velocity_m_per_s;
   xi += v_t * k.time_step_s;
-  out.tangential_force_N = -k_t * xi - eta_t * v_t;
-  const double limit = mu * std::max(out.normal_force_N, 0.0);
+  const bool spring_test = c.slider == CoulombSlider::spring_force;
+  out.tangential_force_N = spring_test ? Vec3(-k_t * xi) : Vec3(-k_t * xi - eta_t * v_t);
+  const double limit = mu * (spring_test ? std::abs(out.normal_force_N) : std::max(out.normal_force_N, 0.0));
   out.sliding = out.tangential_force_N.norm() > limit;
+  if (!out.sliding && spring_test) out.tangential_force_N -= eta_t * v_t;
   if (out.sliding) {
     out.tangential_force_N *= limit / out.tangential_force_N.norm();
     xi = -out.tangential_force_N / k_t;
@@ -144,7 +150,11 @@ TEST_CASE("Built-in law: each contact of a vectorised batch gets what its equati
                         {"incremental Hertz, k_t = k_n/5", NormalModel::hertz, true, TangentialModel::linear_ratio},
                         {"Hertz, Mindlin", NormalModel::hertz, false, TangentialModel::mindlin},
                         {"linear, k_t = k_n/5", NormalModel::linear, false, TangentialModel::linear_ratio},
-                        {"Hertz, frictionless", NormalModel::hertz, false, TangentialModel::none}};
+                        {"Hertz, frictionless", NormalModel::hertz, false, TangentialModel::none},
+                        {"Hertz, Mindlin, spring-force slider", NormalModel::hertz, false, TangentialModel::mindlin,
+                         CoulombSlider::spring_force},
+                        {"incremental Hertz, k_t = k_n/5, spring-force slider", NormalModel::hertz, true,
+                         TangentialModel::linear_ratio, CoulombSlider::spring_force}};
   std::mt19937 rng(12345);
   for (const Case& c : cases)
     // 1 and 7 contacts run only the scalar remainder; 203 = 25 x 8 + 3 fills AVX-512 registers too.
@@ -158,7 +168,7 @@ TEST_CASE("Built-in law: each contact of a vectorised batch gets what its equati
       std::vector<ContactHistory> histories(n);
       for (std::size_t k = 0; k < n; ++k) histories[k] = batch.history(k);
       double worst = 0.0;
-      std::size_t sliding = 0;
+      std::size_t sliding = 0, sticking_above_limit = 0;
       // Two passes: the second starts from the histories the first wrote.
       for (int pass = 0; pass < 2; ++pass) {
         law->evaluate(batch);
@@ -168,6 +178,7 @@ TEST_CASE("Built-in law: each contact of a vectorised batch gets what its equati
           const ContactHistory kept = batch.history(k);
           CHECK(got.sliding == expected.sliding);
           sliding += got.sliding;
+          sticking_above_limit += !got.sliding && got.tangential_force_N.norm() > mu * std::abs(got.normal_force_N);
           worst = std::max({worst, relative_difference(got.normal_force_N, expected.normal_force_N),
                             relative_difference(got.tangential_force_N, expected.tangential_force_N),
                             relative_difference(got.elastic_energy_J, expected.elastic_energy_J),
@@ -185,6 +196,9 @@ TEST_CASE("Built-in law: each contact of a vectorised batch gets what its equati
       if (n == 203 && c.tangential != TangentialModel::none) {
         CHECK(sliding > 40);         // both branches of the slider in the vector loop
         CHECK(sliding < 2 * n - 40);
+        // Only the spring-force rule lets the dashpot take a sticking contact past the limit.
+        if (c.slider == CoulombSlider::spring_force) CHECK(sticking_above_limit > 10);
+        else CHECK(sticking_above_limit == 0);
       }
     }
 }

@@ -161,6 +161,8 @@ TEST_CASE("The default skin is 0.4 x the largest radius of the balls the cells h
       if (clear) sim->particles().add({-1, 0, r, 3600.0, x, {}, {}});
     }
     for (const Vec3& c : large_at) sim->particles().add({-1, 0, large_radius_m, 3600.0, c, {}, {}});
+    // The first step builds the list: before it there is none to read (a crash, before).
+    CHECK_THROWS_WITH(sim->neighbours(), Catch::Matchers::Contains("no step has run yet"));
     sim->step();
     return sim->neighbours().skin_m();
   };

@@ -6,19 +6,26 @@
 namespace dem {
 
 namespace {
-template <class Normal>
-std::unique_ptr<ContactLaw> with_tangential(const ContactLawSpec& s, Normal normal) {
+template <class Normal, class Tangential>
+std::unique_ptr<ContactLaw> with_slider(const ContactLawSpec& s, Normal normal, Tangential tangential) {
   const DashpotPair dashpots = make_dashpots(s);
   const double mu = s.friction_coefficient;
+  if (s.tangential.slider == CoulombSlider::spring_force)
+    return std::make_unique<SpringDashpotLaw<Normal, Tangential, CoulombSlider::spring_force>>(normal, tangential,
+                                                                                               dashpots, mu);
+  return std::make_unique<SpringDashpotLaw<Normal, Tangential>>(normal, tangential, dashpots, mu);
+}
+
+template <class Normal>
+std::unique_ptr<ContactLaw> with_tangential(const ContactLawSpec& s, Normal normal) {
   switch (s.tangential.model) {
     case TangentialModel::none:
-      return std::make_unique<SpringDashpotLaw<Normal, NoTangential>>(normal, NoTangential{}, dashpots, mu);
+      return std::make_unique<SpringDashpotLaw<Normal, NoTangential>>(normal, NoTangential{}, make_dashpots(s),
+                                                                      s.friction_coefficient);
     case TangentialModel::linear_ratio:
-      return std::make_unique<SpringDashpotLaw<Normal, RatioTangential>>(
-          normal, RatioTangential{s.tangential.stiffness_ratio}, dashpots, mu);
+      return with_slider(s, normal, RatioTangential{s.tangential.stiffness_ratio});
     case TangentialModel::mindlin:
-      return std::make_unique<SpringDashpotLaw<Normal, MindlinTangential>>(
-          normal, MindlinTangential{effective_shear_modulus_Pa(s.material_a, s.material_b)}, dashpots, mu);
+      return with_slider(s, normal, MindlinTangential{effective_shear_modulus_Pa(s.material_a, s.material_b)});
   }
   throw InputError("unknown tangential model");
 }

@@ -138,6 +138,11 @@ struct Builder {
       spec.tangential.stiffness_ratio = t.positive("ratio");
       t.finish();
     }
+    if (spec.tangential.model == TangentialModel::none) {
+      if (r.has("slider")) r.fail("slider", "needs a tangential spring");
+    } else if (r.choice("slider", {"trial_force", "spring_force"}, "trial_force") == "spring_force") {
+      spec.tangential.slider = CoulombSlider::spring_force;
+    }
     spec.friction_coefficient = r.positive("friction", 0.0, true);
     if (r.has("restitution") && r.has("damping"))
       r.fail("damping", "give either \"restitution\" or \"damping\", not both");
@@ -409,6 +414,9 @@ Scene build(json input, std::optional<double> time_step_s) {
     settings.threads = static_cast<int>(count);
     settings.balance_threads_by_time = t.boolean("balance_by_time", settings.balance_threads_by_time);
     settings.contested_pool_by_time = t.boolean("contested_pool_by_time", settings.contested_pool_by_time);
+    const long long min_work = t.integer("min_work_per_thread", static_cast<long long>(settings.min_work_per_thread));
+    if (min_work < 0) t.fail("min_work_per_thread", "must be an integer >= 0 (0: every thread at every size)");
+    settings.min_work_per_thread = static_cast<std::size_t>(min_work);
     t.finish();
   }
   b.scene.simulation = std::make_unique<Simulation>(settings);
@@ -433,10 +441,20 @@ Scene build(json input, std::optional<double> time_step_s) {
 
 }  // namespace
 
+std::uint64_t Scene::steps() const {
+  const double dt = simulation->settings().time_step_s;
+  const auto steps = static_cast<std::uint64_t>(std::llround(duration_s / dt));
+  if (steps == 0)
+    throw InputError(fmt::format("time.duration = {:g} s: shorter than half a time step (dt = {:g} s), so the run "
+                                 "would take no step", duration_s, dt));
+  return steps;
+}
+
 Scene build_scene(json input, StabilityPolicy policy) {
   Scene scene = build(input, std::nullopt);
   if (scene.stability.auto_time_step)
     scene = build(std::move(input), auto_time_step_s(*scene.simulation, scene.blades, scene.stability.settings));
+  scene.steps();  // refused here, before the stability check's work and any output
   scene.stability = check_scene_stability(*scene.simulation, scene.blades, scene.stability.settings,
                                           scene.stability.auto_time_step);
   if (policy == StabilityPolicy::refuse && !scene.stability.refusal.empty()) throw InputError(scene.stability.refusal);

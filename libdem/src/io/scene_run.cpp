@@ -151,10 +151,10 @@ json run_scene(Scene& scene, const RunOptions& options) {
   const ParticleStore& p = sim.particles();
   const OutputSettings& out = scene.output;
   const auto& dir = options.output_directory;
+  const std::uint64_t total_steps = scene.steps();  // throws before the output directory is made
   std::filesystem::create_directories(dir);
 
   const double dt = sim.settings().time_step_s;
-  const auto total_steps = static_cast<std::uint64_t>(std::llround(scene.duration_s / dt));
   const std::size_t blades = scene.blades.size();
   const StirrerAxis axis = blades ? StirrerAxis::of(*scene.blades.front()) : StirrerAxis{};
 

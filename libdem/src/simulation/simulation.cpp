@@ -174,6 +174,11 @@ double Simulation::neighbour_skin_m() const {
   return r_held > 0.0 ? 0.4 * r_held : 1e-3;
 }
 
+const NeighbourList& Simulation::neighbours() const {
+  if (!neighbours_) throw SimulationError("Simulation::neighbours(): no step has run yet; the first step builds the list");
+  return *neighbours_;
+}
+
 void Simulation::start() {
   particles_.shrink_to_fit();  // filled ball by ball, its arrays held up to twice the room they use
   neighbours_.reset();  // the skin from the balls as they are now

@@ -2,7 +2,8 @@
 // LIGGGHTS (tests/bench/liggghts_compare.py) and the cost-versus-size curve.
 //
 //   dem_mill_bench SCENE.json [--set key.path=value ...] [--threads T] [--steps N]
-//                  [--split-at STEP] [--state FILE] [--write-state FILE] [--driver DIR]
+//                  [--split-at STEP] [--state FILE] [--write-state FILE]
+//                  [--write-all-state FILE] [--driver DIR]
 //                  [--contact-records] [--balance-by-time] [--contested F]
 //                  [--speedup-blocks B] [--contested-blocks B]
 //
@@ -11,6 +12,9 @@
 // --split-at S    also time steps 1..S and S+1..N apart (the dense phase of a mill run from 0.1 s)
 // --state FILE    start the media from a final_state.csv (by id; time still starts at 0)
 // --write-state F write the media's final state (final_state.csv format)
+// --write-all-state F  the same with every ball, the blades' too (for another code's input file;
+//                 with --steps 0 the scene as loaded, e.g. the blades turned and the media from
+//                 --state)
 // --driver DIR    run the whole `dem run` driver (the scene's observers and outputs, into DIR;
 //                 --set output.energy_balance=false etc. turn them off) instead of bare
 //                 Simulation::step() calls; wall_s is then its step loop (summary.json's
@@ -76,7 +80,7 @@ std::pair<long, long> resident_kB() {
 }
 
 struct Options {
-  std::string scene_path, state_in, state_out, driver_dir;
+  std::string scene_path, state_in, state_out, all_state_out, driver_dir;
   std::vector<std::string> overrides;
   bool contact_records = false, balance_by_time = false;
   int threads = 0;
@@ -94,10 +98,14 @@ Options parse(int argc, char** argv) {
     };
     if (a == "--set") o.overrides.push_back(value());
     else if (a == "--threads") o.threads = std::stoi(value());
-    else if (a == "--steps") o.steps = std::stoll(value());
+    else if (a == "--steps") {
+      o.steps = std::stoll(value());
+      if (o.steps < 0) throw dem::InputError("--steps " + std::to_string(o.steps) + ": must be >= 0");
+    }
     else if (a == "--split-at") o.split_at = std::stoll(value());
     else if (a == "--state") o.state_in = value();
     else if (a == "--write-state") o.state_out = value();
+    else if (a == "--write-all-state") o.all_state_out = value();
     else if (a == "--driver") o.driver_dir = value();
     else if (a == "--contact-records") o.contact_records = true;
     else if (a == "--balance-by-time") o.balance_by_time = true;
@@ -197,9 +205,17 @@ int run(const Options& o) {
     sim.set_contested_pool_by_time(false);
   }
   if (!o.state_in.empty()) load_state(sim.particles(), o.state_in);
-  const double dt = sim.settings().time_step_s;
-  const long long steps = o.steps >= 0 ? o.steps : std::llround(scene.duration_s / dt);
+  const long long steps = o.steps >= 0 ? o.steps : static_cast<long long>(scene.steps());
   const std::size_t n = sim.particles().size();
+  auto write_states = [&] {
+    if (!o.state_out.empty()) dem::write_state_csv(o.state_out, sim.particles(), true);
+    if (!o.all_state_out.empty()) dem::write_state_csv(o.all_state_out, sim.particles(), false);
+  };
+  if (steps == 0) {  // the scene as loaded: nothing timed, no neighbour list yet
+    write_states();
+    fmt::print("{{\"particles\": {}, \"steps\": 0}}\n", n);
+    return 0;
+  }
 
   // Block pairs of --speedup-blocks or --contested-blocks: seconds in arm 0 (one thread; the
   // default contested fraction) and in arm 1 (o.threads; --contested F), and the threads used.
@@ -267,7 +283,7 @@ int run(const Options& o) {
   const auto end = Clock::now();
   const double call_s = std::chrono::duration<double>(end - start).count();
   const double wall_s = o.driver_dir.empty() ? call_s : driver_loop_s;
-  if (!o.state_out.empty()) dem::write_state_csv(o.state_out, sim.particles(), true);
+  write_states();
 
   const auto [peak_kB, now_kB] = resident_kB();
   const dem::ContactTotals& c = sim.contact_totals();

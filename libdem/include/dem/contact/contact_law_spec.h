@@ -11,6 +11,11 @@ namespace dem {
 
 enum class NormalModel { hertz, linear };
 enum class TangentialModel { none, linear_ratio, mindlin };
+/// Which force the Coulomb slider tests against mu F_n (contact-laws/tangential.md, step 3):
+/// trial_force: spring and dashpot together, against mu max(F_n, 0) (the study's rule);
+/// spring_force: the spring alone, against mu |F_n|, the dashpot added while the contact sticks
+/// (LIGGGHTS 3.8's `tangential history`).
+enum class CoulombSlider { trial_force, spring_force };
 /// How the dashpots are set: none; from a coefficient of restitution; explicit coefficients;
 /// or the source study's rule eta = 2 sqrt(m k).
 enum class DampingRule { none, restitution, coefficients, study };
@@ -24,6 +29,7 @@ struct NormalSpec {
 struct TangentialSpec {
   TangentialModel model = TangentialModel::none;
   double stiffness_ratio = 0.0;  ///< linear_ratio: k_t = ratio * k_n (the study: 1/5)
+  CoulombSlider slider = CoulombSlider::trial_force;
 };
 
 struct DampingSpec {

@@ -1,7 +1,7 @@
 #pragma once
 // The built-in law: an elastic normal force with a viscous dashpot, and optionally a tangential
 // spring-dashpot with a Coulomb slider. Composed from small parts; one instantiation per
-// (normal, tangential) pair, chosen once when the interaction is built. Its loop runs over the
+// (normal, tangential, slider rule), chosen once when the interaction is built. Its loop runs over the
 // batch's arrays in plain doubles, so the compiler evaluates several contacts per instruction.
 #include <algorithm>
 #include <cmath>
@@ -17,7 +17,7 @@
 
 namespace dem {
 
-template <class Normal, class Tangential>
+template <class Normal, class Tangential, CoulombSlider Slider = CoulombSlider::trial_force>
 class SpringDashpotLaw final : public ContactLaw {
  public:
   SpringDashpotLaw(Normal normal, Tangential tangential, DashpotPair dashpots, double friction)
@@ -76,8 +76,12 @@ class SpringDashpotLaw final : public ContactLaw {
           c_t = dashpots.tangential.from_root(root_ratio * root_mass_stiffness);
         else
           c_t = dashpots.tangential.coefficient(mass[k], k_t);
-        f_t = spring * -k_t - v_t * c_t;
-        slides = tangential_spring::cap_at_coulomb_limit(f_t, spring, k_t, mu * std::max(f_n, 0.0));
+        if constexpr (Slider == CoulombSlider::trial_force) {
+          f_t = spring * -k_t - v_t * c_t;
+          slides = tangential_spring::cap_at_coulomb_limit(f_t, spring, k_t, mu * std::max(f_n, 0.0));
+        } else {
+          slides = tangential_spring::cap_spring_at_coulomb_limit(f_t, spring, v_t * -c_t, k_t, mu * std::abs(f_n));
+        }
         slip_power = slides ? -f_t.dot(v_t) : 0.0;
         damping_t = slides ? 0.0 : c_t * v_t.squaredNorm();
         stored += 0.5 * k_t * spring.squaredNorm();

@@ -45,4 +45,20 @@ inline bool cap_at_coulomb_limit(PlainVec3& force_N, PlainVec3& displacement_m, 
   return slides;
 }
 
+/// Step 3 by the other rule (LIGGGHTS 3.8, tangential_model_history.h): only the spring force
+/// F_s = -k xi is held to |F_s| <= limit. While the contact slides the spring is truncated to carry
+/// the limit force alone; while it sticks the force is F_s + the dashpot's, which may exceed the
+/// limit. Returns true when the contact slides.
+inline bool cap_spring_at_coulomb_limit(PlainVec3& force_N, PlainVec3& displacement_m,
+                                        const PlainVec3& dashpot_force_N, double stiffness_N_per_m, double limit_N) {
+  const PlainVec3 spring_force = displacement_m * -stiffness_N_per_m;
+  const double magnitude2 = spring_force.squaredNorm();
+  // A spring of no force never slides (limit_N >= 0), so the scale divides by a non-zero magnitude.
+  const bool slides = magnitude2 > limit_N * limit_N;
+  const double scale = slides ? limit_N / std::sqrt(magnitude2) : 1.0;
+  displacement_m *= scale;
+  force_N = slides ? spring_force * scale : spring_force + dashpot_force_N;
+  return slides;
+}
+
 }  // namespace dem::tangential_spring

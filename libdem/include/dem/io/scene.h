@@ -1,6 +1,7 @@
 #pragma once
 // Scene files: JSON parsed into a ready Simulation, every field checked where it is read
 // (see docs/scene-files.md for the schema, field by field, with units).
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +38,10 @@ struct Scene {
   double duration_s = 0.0;
   OutputSettings output;
   SceneStability stability;  ///< the pre-run check (scene_check.h), the run guards' settings
+
+  /// The steps of the run, round(duration / dt). Throws InputError naming time.duration when that
+  /// is none (a duration shorter than half a step).
+  std::uint64_t steps() const;
 };
 
 /// What build_scene does when the stability check fails (docs/stability.md).

@@ -53,9 +53,11 @@ struct SimulationSettings {
   double skin_m = 0.0;
   int threads = 0;      ///< threads of the step; 0: OpenMP's default (OMP_NUM_THREADS, else all cores)
   /// Below this much estimated work per thread the step runs on fewer threads (0: always on
-  /// `threads`). The unit is one candidate pair's test: a contact counts 12, a particle 5. The
-  /// scaled mill of 2,000 balls (about 31,000) ran at 0.66x on two threads, that of 6,000 (about
-  /// 102,000) at 1.32x (docs/performance.md, "Cost against the number of balls").
+  /// `threads`; scene file `threads.min_work_per_thread`). The unit is one candidate pair's test:
+  /// a contact counts 12, a particle 5. Where two threads pay depends on how fast this VM's cores
+  /// pass cache lines: the scaled mill of 2,000 balls (about 31,000) took 0.78 of one thread's time
+  /// on two in one phase and 1.37 in another, five minutes apart; that of 6,000 (about 102,000)
+  /// 0.58 and 0.73 (docs/performance.md, "A scene pays only for what it uses").
   std::size_t min_work_per_thread = 30000;
   /// Split the force pass between the threads by their measured speed over the last steps, not
   /// by estimated work alone, so that on cores of different speeds they finish together. The run
@@ -155,7 +157,8 @@ class Simulation {
   /// Summed on first use after each force evaluation, work item after work item (the same order
   /// whatever the number of threads); kept with or without contact records.
   const ContactTotals& contact_totals() const;
-  const NeighbourList& neighbours() const { return *neighbours_; }
+  /// The neighbour list, built by the first step; throws SimulationError before that step.
+  const NeighbourList& neighbours() const;
   /// The neighbour skin the run takes: SimulationSettings::skin_m, or for 0 the default, picked
   /// from the balls added so far (the list's own once the run has started).
   double neighbour_skin_m() const;
