@@ -124,6 +124,8 @@ TEST_CASE("dem run: the mill's short run writes every output", "[io][run][mill]"
   const std::uint64_t pooled = summary["run"]["force_passes_with_pool"], unpooled = summary["run"]["force_passes_without_pool"];
   CHECK(pooled == scene.simulation->thread_waits().passes_with_pool);
   CHECK(unpooled == scene.simulation->thread_waits().passes_without_pool);
+  CHECK(summary["run"]["light_steps_on_one_thread"] == scene.simulation->thread_waits().light_steps_on_one_thread);
+  CHECK(summary["run"]["light_steps_on_several_threads"] == scene.simulation->thread_waits().light_steps_on_several);
   CHECK(pooled + unpooled <= 2000);
   CHECK((pooled + unpooled > 0) == (summary["run"]["force_pass_on_threads_s"].get<double>() > 0.0));
   // The reference case's loads fit their grids from the first pass on (exact force sums), at a

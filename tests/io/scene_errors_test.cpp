@@ -117,10 +117,13 @@ TEST_CASE("The thread settings reach the simulation, each optional", "[io][scene
   io::apply_override(scene, "threads.balance_by_time=true");
   io::apply_override(scene, "threads.contested_pool_by_time=false");
   io::apply_override(scene, "threads.min_work_per_thread=0");
+  io::apply_override(scene, "threads.light_threads_by_time=false");
   const io::Scene timed = io::build_scene(scene);
   CHECK(timed.simulation->settings().balance_threads_by_time);
   CHECK_FALSE(timed.simulation->settings().contested_pool_by_time);
   CHECK(timed.simulation->settings().min_work_per_thread == 0);
+  CHECK_FALSE(timed.simulation->settings().light_threads_by_time);
+  CHECK(three.simulation->settings().light_threads_by_time);
   CHECK(timed.simulation->thread_count() == 3);
 }
 

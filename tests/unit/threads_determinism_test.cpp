@@ -397,6 +397,54 @@ TEST_CASE("Threads: a light scene runs on one thread, a heavier one on the two a
   CHECK(sim->threads_used() == 2);
 }
 
+TEST_CASE("Threads: a scene between one and two threads' worth of work is timed both ways, bitwise the same",
+          "[simulation][threads]") {
+  // 2,000 balls resting on a floor, 0.3 mm apart in a square, sliding and spinning on it: each
+  // holds two pair candidates, a wall candidate and a wall contact, about 48,000 units of
+  // estimated work (2 + 5 + 12 + 5 a ball), which the default min_work_per_thread (30,000)
+  // alone would put on one thread. With
+  // light_threads_by_time (the default) the steps run in trials of 100 on two threads and 100 on
+  // one, then 2,000 on the faster.
+  auto floor_scene = [](int threads, bool by_time) {
+    ContactLawSpec law;
+    law.tangential = {TangentialModel::linear_ratio, 0.2};
+    law.damping.rule = DampingRule::study;
+    law.friction_coefficient = 0.3;
+    SimulationSettings settings{2e-6, Integrator::velocity_verlet, {0, 0, -9.81}, 3e-4};
+    settings.threads = threads;
+    settings.light_threads_by_time = by_time;
+    REQUIRE(settings.min_work_per_thread == 30000);
+    auto sim = test::one_material(settings, law);
+    test::add_floor(*sim);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double r = 1.5e-3, density = sim->interactions().materials()[0].density_kg_per_m3;
+    for (int k = 0; k < 2000; ++k)
+      sim->particles().add({-1, 0, r, density, Vec3(3.3e-3 * (k % 45), 3.3e-3 * (k / 45), r - 1e-6),
+                            Vec3(u(rng), u(rng), 0.0) * 0.1, Vec3(u(rng), u(rng), u(rng)) * 50.0});
+    return sim;
+  };
+  const int steps = 250;
+  auto single = floor_scene(1, true);
+  const Outcome one = run_steps(*single, steps, true);
+  REQUIRE(one.totals.wall_contacts == 2000);
+  REQUIRE(one.totals.pair_contacts == 0);
+  CHECK(single->thread_waits().light_steps_on_one_thread + single->thread_waits().light_steps_on_several == 0);
+  auto timed = floor_scene(2, true);
+  const Outcome two = run_steps(*timed, steps, true);
+  check_same_run(one, two);
+  const Simulation::ThreadWaits& w = timed->thread_waits();
+  CHECK(w.light_steps_on_several >= 100);
+  CHECK(w.light_steps_on_one_thread >= 100);
+  // Every step but the first, whose estimate knows no contacts yet (5 a ball: 10,000).
+  CHECK(w.light_steps_on_several + w.light_steps_on_one_thread == steps - 1);
+  // Off: one thread by the work alone, nothing timed.
+  auto by_work = floor_scene(2, false);
+  const Outcome two_by_work = run_steps(*by_work, 20, true);
+  CHECK(two_by_work.threads_used == 1);
+  CHECK(by_work->thread_waits().light_steps_on_one_thread + by_work->thread_waits().light_steps_on_several == 0);
+}
+
 TEST_CASE("Threads: a thread count below zero is refused", "[simulation][threads]") {
   SimulationSettings settings;
   settings.threads = -1;

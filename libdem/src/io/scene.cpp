@@ -417,6 +417,7 @@ Scene build(json input, std::optional<double> time_step_s) {
     const long long min_work = t.integer("min_work_per_thread", static_cast<long long>(settings.min_work_per_thread));
     if (min_work < 0) t.fail("min_work_per_thread", "must be an integer >= 0 (0: every thread at every size)");
     settings.min_work_per_thread = static_cast<std::size_t>(min_work);
+    settings.light_threads_by_time = t.boolean("light_threads_by_time", settings.light_threads_by_time);
     t.finish();
   }
   b.scene.simulation = std::make_unique<Simulation>(settings);

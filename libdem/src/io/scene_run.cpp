@@ -243,6 +243,8 @@ json run_scene(Scene& scene, const RunOptions& options) {
                 {"barrier_wait_s", sim.thread_waits().barrier_wait_s},
                 {"force_passes_with_pool", sim.thread_waits().passes_with_pool},
                 {"force_passes_without_pool", sim.thread_waits().passes_without_pool},
+                {"light_steps_on_one_thread", sim.thread_waits().light_steps_on_one_thread},
+                {"light_steps_on_several_threads", sim.thread_waits().light_steps_on_several},
                 {"force_sum_unit_N", sim.force_sum_grid().unit()},
                 {"steps_with_inexact_force_sums", sim.steps_with_inexact_sums()},
                 {"completed", error.empty()}};

@@ -152,12 +152,20 @@ int Simulation::thread_count() const {
 #endif
 }
 
-int Simulation::threads_for_step() const {
+bool Simulation::choose_step_threads() {
   // Before the first force pass the contacts are not known yet: the particles alone decide.
   const std::size_t per_thread = settings_.min_work_per_thread;
-  if (per_thread == 0) return thread_count();
-  const std::size_t by_work = (work_estimate_ + particle_cost * particles_.size()) / per_thread;
-  return static_cast<int>(std::min<std::size_t>(thread_count(), std::max<std::size_t>(1, by_work)));
+  const int asked = thread_count();
+  if (per_thread == 0 || asked == 1) {
+    step_threads_ = asked;
+    return false;
+  }
+  const std::size_t work = work_estimate_ + particle_cost * particles_.size();
+  const int by_work = static_cast<int>(std::min<std::size_t>(asked, std::max<std::size_t>(1, work / per_thread)));
+  // The scenes the work puts on one thread though they hold at least a thread's worth.
+  const bool timed = settings_.light_threads_by_time && work >= per_thread && work < 2 * per_thread;
+  step_threads_ = !timed ? by_work : thread_choice_.option() == 1 ? 1 : 2;
+  return timed;
 }
 
 void Simulation::set_thread_count(int threads) {
@@ -265,6 +273,8 @@ void Simulation::apply_motions() {
 }
 
 void Simulation::step() {
+  const auto step_start = std::chrono::steady_clock::now();
+  const bool timed = choose_step_threads();
   if (!started_) start();
   const double dt = settings_.time_step_s;
   if (settings_.integrator == Integrator::velocity_verlet) {
@@ -282,6 +292,10 @@ void Simulation::step() {
     apply_motions();
   }
   ++step_count_;
+  if (timed) {
+    thread_choice_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count());
+    ++(step_threads_ == 1 ? thread_waits_.light_steps_on_one_thread : thread_waits_.light_steps_on_several);
+  }
 }
 
 void Simulation::kick_drift_half() {

@@ -294,7 +294,8 @@ int run(const Options& o) {
       "\"pair_candidates\": {}, \"pair_contacts\": {}, \"wall_contacts\": {}, \"library_bytes_per_ball\": {:.1f}, "
       "\"store_bytes_per_ball\": {:.1f}, \"neighbour_list_bytes_per_ball\": {:.1f}, \"peak_rss_bytes_per_ball\": {:.1f}, "
       "\"force_pass_on_threads_s\": {:.6g}, \"barrier_wait_s\": [{:.4g}], \"contested_pool_by_time\": {}, "
-      "\"passes_with_pool\": {}, \"passes_without_pool\": {}, \"steps_with_inexact_force_sums\": {}",
+      "\"passes_with_pool\": {}, \"passes_without_pool\": {}, \"light_steps_on_one_thread\": {}, "
+      "\"light_steps_on_several\": {}, \"steps_with_inexact_force_sums\": {}",
       n, sim.step_count(), sim.thread_count(), o.driver_dir.empty() ? "false" : "true",
       sim.settings().keep_contact_records ? "true" : "false", sim.settings().balance_threads_by_time ? "true" : "false",
       sim.settings().contested_items_fraction, wall_s,
@@ -304,7 +305,8 @@ int run(const Options& o) {
       double(sim.neighbours().memory_bytes()) / double(n), 1024.0 * double(peak_kB) / double(n),
       sim.thread_waits().force_pass_s, fmt::join(sim.thread_waits().barrier_wait_s, ", "),
       sim.settings().contested_pool_by_time ? "true" : "false", sim.thread_waits().passes_with_pool,
-      sim.thread_waits().passes_without_pool, sim.steps_with_inexact_sums());
+      sim.thread_waits().passes_without_pool, sim.thread_waits().light_steps_on_one_thread,
+      sim.thread_waits().light_steps_on_several, sim.steps_with_inexact_sums());
   if (!o.driver_dir.empty())
     json += fmt::format(", \"driver_observer_bytes_per_ball\": {:.1f}, \"driver_call_wall_s\": {:.6g}",
                         driver_observer_bytes_per_ball, call_s);

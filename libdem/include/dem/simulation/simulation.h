@@ -59,6 +59,12 @@ struct SimulationSettings {
   /// on two in one phase and 1.37 in another, five minutes apart; that of 6,000 (about 102,000)
   /// 0.58 and 0.73 (docs/performance.md, "A scene pays only for what it uses").
   std::size_t min_work_per_thread = 30000;
+  /// A scene of min_work_per_thread to twice that much estimated work in all, which the work
+  /// alone puts on one thread, on several threads: time whole steps on two threads and on one in
+  /// turn, in short trials, and use the faster until the next trial (FasterOfTwo: 100 steps each
+  /// way, then 2,000). There a second thread gains or loses as the cores pass cache lines fast or
+  /// slowly. Every result is the same, bitwise, either way. False: one thread.
+  bool light_threads_by_time = true;
   /// Split the force pass between the threads by their measured speed over the last steps, not
   /// by estimated work alone, so that on cores of different speeds they finish together. The run
   /// is still bitwise that of one thread, contact totals and observers' sums included (the forces
@@ -260,6 +266,8 @@ class Simulation {
     /// Of those passes, how many ran with the pool of contested items and how many without it
     /// (SimulationSettings::contested_pool_by_time).
     std::uint64_t passes_with_pool = 0, passes_without_pool = 0;
+    /// Steps timed on one thread and on several (SimulationSettings::light_threads_by_time).
+    std::uint64_t light_steps_on_one_thread = 0, light_steps_on_several = 0;
   };
   const ThreadWaits& thread_waits() const { return thread_waits_; }
 
@@ -342,9 +350,12 @@ class Simulation {
     std::vector<Group> scratch;
   };
 
-  /// thread_count(), fewer for a light scene: by the estimated work of the last force pass's
-  /// contacts and of the particles (results do not depend on it).
-  int threads_for_step() const;
+  /// The threads of the step under way, set by choose_step_threads.
+  int threads_for_step() const { return step_threads_; }
+  /// Sets the step's threads: thread_count(), fewer for a light scene, by the estimated work of
+  /// the last force pass's contacts and of the particles, or by time (light_threads_by_time);
+  /// results do not depend on it. Returns whether the step is to be timed for that choice.
+  bool choose_step_threads();
   void start();
   void rebuild_neighbours();
   /// Tells the neighbour list which history parts the scene's laws use (ContactLaw::fields_used).
@@ -499,6 +510,8 @@ class Simulation {
   std::vector<ItemRange> contested_;
   double pass_pool_fraction_ = 0.0;  ///< the contested fraction of this pass (contested_pool_by_time)
   FasterOfTwo pool_choice_{100, 2000};  ///< option 0: the pool, 1: none
+  FasterOfTwo thread_choice_{100, 2000};  ///< light steps; option 0: several threads, 1: one
+  int step_threads_ = 1;
   std::vector<std::atomic<std::uint64_t>> contested_claims_;  ///< by cut: taken from below | from above << 32
   std::vector<std::atomic<std::uint64_t>> late_claims_;  ///< by late zone: chunks taken from below | from above << 32
   std::size_t work_estimate_ = 0;  ///< the last plan's estimated cost of all pair items (walls included)
