@@ -115,11 +115,22 @@ def write_data_file(lattice_data, state_csv, out_path):
     pathlib.Path(out_path).write_text("\n".join(out) + "\n")
 
 
+def on_ranks(cmd, cores):
+    """A LIGGGHTS command line run on `cores` MPI ranks."""
+    return cmd if cores == 1 else ["mpirun", "--allow-run-as-root", "-np", str(cores)] + cmd
+
+
+def loop_runs(out):
+    """(seconds, steps, atoms) of every run in a LIGGGHTS output, from its "Loop time" lines."""
+    found = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", out)
+    return [(float(s), int(n), int(a)) for s, n, a in found]
+
+
 def liggghts_cmd(cores, steps, datafile, skin, stats=False):
     base = ["liggghts", "-in", "in.mill.liggghts", "-var", "rpm", "300", "-var", "nsteps", str(steps),
             "-var", "stats", "1" if stats else "0", "-var", "datafile", datafile, "-var", "skin", repr(skin),
             "-log", "none"]
-    return base if cores == 1 else ["mpirun", "--allow-run-as-root", "-np", str(cores)] + base
+    return on_ranks(base, cores)
 
 
 def start_liggghts(work, cores, steps, datafile, skin, core=None, stats=False):
@@ -127,10 +138,10 @@ def start_liggghts(work, cores, steps, datafile, skin, core=None, stats=False):
 
 
 def loop_time_s(out):
-    m = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", out)
-    if not m:
+    runs = loop_runs(out)
+    if not runs:
         sys.exit("no 'Loop time' line in the LIGGGHTS output:\n" + out[-2000:])
-    return float(m.group(1))
+    return runs[0][0]
 
 
 def time_liggghts(work, cores, steps, datafile, skin, stats=False):

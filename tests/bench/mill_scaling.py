@@ -57,14 +57,13 @@ import json
 import math
 import os
 import pathlib
-import re
 import shutil
 import statistics
 import subprocess
 import sys
 import time
 
-from liggghts_compare import DECK_DIR, finish, machine, start
+from liggghts_compare import DECK_DIR, finish, loop_runs, machine, on_ranks, start
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 REFERENCE_MEDIA = 16736
@@ -216,18 +215,16 @@ def time_liggghts(work, total, threads, rpm, warmup, steps):
     cmd = ["liggghts", "-in", f"in.mill_{total}.liggghts", "-var", "rpm", repr(rpm), "-var", "nsteps", str(steps),
            "-var", "stats", "1", "-var", "every", str(warmup + steps), "-var", "datafile", f"mill_{total}.data",
            "-log", "none"]
-    if threads > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "-np", str(threads)] + cmd
-    out = finish(start(cmd, work, dict(os.environ, OMP_NUM_THREADS="1")))
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", out)
+    out = finish(start(on_ranks(cmd, threads), work, dict(os.environ, OMP_NUM_THREADS="1")))
+    loops = loop_runs(out)
     # thermo: step time atoms cpu T P pair_contacts ke
     last = [f for f in (line.split() for line in out.splitlines()) if len(f) == 8 and f[0] == str(warmup + steps)]
-    if len(loops) != 2 or int(loops[1][1]) != steps or not last:
+    if len(loops) != 2 or loops[1][1] != steps or not last:
         sys.exit(f"LIGGGHTS printed no second loop of {steps} steps or no last thermo row, {total} balls:\n" + out[-2000:])
-    atoms = int(loops[1][2])
+    atoms = loops[1][2]
     if atoms != int(last[-1][2]):
         sys.exit(f"LIGGGHTS lost balls: {last[-1][2]} of {atoms}, {total} balls")
-    return {"particles": atoms, "second_ns_per_particle_step": 1e9 * float(loops[1][0]) / (atoms * steps),
+    return {"particles": atoms, "second_ns_per_particle_step": 1e9 * loops[1][0] / (atoms * steps),
             "pair_contacts": float(last[-1][6])}
 
 

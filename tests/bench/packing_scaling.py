@@ -45,7 +45,7 @@ import shutil
 import statistics
 import sys
 
-from liggghts_compare import REPO, finish, libdem_result, machine, start
+from liggghts_compare import REPO, finish, libdem_result, loop_runs, machine, on_ranks, start
 
 DIAMETER_M = 3.0e-3
 DENSITY = 3600.0
@@ -126,15 +126,13 @@ def time_liggghts(work, n, cores, warmup, steps, planes):
         wall_vars += ["-var", name, repr(at)]
     cmd = ["liggghts", "-in", DECK.name, "-var", "datafile", f"packing_{n}.data", "-var", "warmup", str(warmup),
            "-var", "nsteps", str(steps), "-log", "none"] + wall_vars
-    if cores > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "-np", str(cores)] + cmd
-    out = finish(start(cmd, work, dict(os.environ, OMP_NUM_THREADS="1")))
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps", out)
+    out = finish(start(on_ranks(cmd, cores), work, dict(os.environ, OMP_NUM_THREADS="1")))
+    loops = loop_runs(out)
     rows = re.findall(r"^\s*(\d+)\s+(\d+)\s+[0-9.eE+-]+\s+([0-9.eE+-]+)\s*$", out, re.M)
-    if len(loops) != 2 or int(loops[1][1]) != steps or not rows or int(rows[-1][0]) != warmup + steps \
+    if len(loops) != 2 or loops[1][1] != steps or not rows or int(rows[-1][0]) != warmup + steps \
             or int(rows[-1][1]) != n:
         sys.exit(f"LIGGGHTS lost balls, or printed no second loop or last thermo row, for {n} balls:\n" + out[-2000:])
-    return float(loops[1][0]), float(rows[-1][2])
+    return loops[1][0], float(rows[-1][2])
 
 
 def time_libdem(build, work, n, cores, warmup, steps):
